@@ -1,0 +1,18 @@
+//! Core of the SPH workspace: the spatial dimension, struct-of-arrays particle
+//! storage, equations of state, and the term traits through which every
+//! physical and numerical model plugs into the fused pair pass.
+
+pub mod dim;
+pub mod eos;
+pub mod state;
+pub mod system;
+pub mod term;
+
+pub use dim::{Dim, Matrix, Vector, D2, D3};
+pub use eos::{Eos, EquationOfState, LinearEos, TaitEos};
+pub use state::{permute_vec, Evolved, Kind, Rates, State};
+pub use system::{Parts, System};
+pub use term::{
+    Aux, EvalMode, Fields, Needs, PairGeom, PairPass, Param, RatePair, RhsPass, Term, TermClass,
+    TermInfo,
+};

@@ -1,0 +1,489 @@
+//! The term traits: how a physical or numerical model plugs into the solver.
+//!
+//! A right-hand-side evaluation ("stage") is one fused, parallel pair pass over
+//! every active [`Term`], preceded by the pre-passes the terms ask for through
+//! [`Needs`] (wall extrapolation, renormalised gradients, position corrections).
+//! Each term says, per pair (i, j), what neighbour j adds to the rates of
+//! particle i; the solver owns the neighbour loop, so no term writes one.
+//!
+//! * Composition in Rust: a tuple of terms is a term, `Option<T>` is a term
+//!   (`None` costs one predicted branch), and enums of terms are terms.
+//! * Frozen diffusion (the seed's RK4): a term of class
+//!   [`TermClass::Diffusive`] is evaluated once per step and held through the
+//!   stages; [`EvalMode`] tells a pass which classes to evaluate and where to
+//!   put them.
+//! * State variables: a term declares which fields it makes evolve
+//!   ([`Term::evolves`]); pressure-evolving (EDAC) and mass-evolving (ALE)
+//!   schemes are ordinary terms.
+
+use crate::dim::{Dim, Matrix, Vector};
+use crate::state::{Evolved, Kind, Rates};
+
+/// Geometry of one interacting pair, computed once and shared by all terms.
+#[derive(Copy, Clone, Debug)]
+pub struct PairGeom<D: Dim> {
+    /// Index of the particle being updated.
+    pub i: usize,
+    /// Index of its neighbour.
+    pub j: usize,
+    /// r_ij = x_i − x_j (periodic image applied).
+    pub r_ij: D::V,
+    /// |r_ij|².
+    pub r2: f64,
+    /// |r_ij|.
+    pub r: f64,
+    /// W(|r_ij|, h).
+    pub w: f64,
+    /// ∇_i W_ij = W'(r) r_ij / r.
+    pub grad_w: D::V,
+}
+
+/// Per-particle fields produced by pre-passes. A vector is empty unless some
+/// active term asked for it through [`Needs`].
+#[derive(Clone, Debug, Default)]
+pub struct Aux<D: Dim> {
+    /// Renormalisation matrix L_i = [Σ_j (x_j − x_i) ⊗ ∇_iW_ij V_j]⁻¹ (Randles & Libersky 1996).
+    pub l_matrix: Vec<D::M>,
+    /// Smallest eigenvalue λ_i of L_i⁻¹ (≈ 1 in the bulk, small at a free surface).
+    pub lambda: Vec<f64>,
+    /// Renormalised density gradient ⟨∇ρ⟩ᴸ_i.
+    pub grad_rho: Vec<D::V>,
+    /// Renormalised pressure gradient ⟨∇p⟩ᴸ_i.
+    pub grad_p: Vec<D::V>,
+    /// Renormalised velocity gradient ⟨∇u⟩ᴸ_i (entry (r, c) = ∂u_r/∂x_c).
+    pub grad_u: Vec<D::M>,
+    /// Kernel-gradient sum n_i = −Σ_j ∇_iW_ij V_j, pointing out of the fluid near a free surface.
+    pub normal: Vec<D::V>,
+    /// Velocity divergence ⟨∇·u⟩_i = Σ_j (u_j − u_i)·∇_iW_ij V_j.
+    pub div_u: Vec<f64>,
+    /// Position correction velocity δu_i (shifting).
+    pub delta_u: Vec<D::V>,
+    /// Free-surface flag per particle.
+    pub free_surface: Vec<bool>,
+    /// Eddy viscosity ν_t per particle (LES models).
+    pub nu_t: Vec<f64>,
+}
+
+/// Read-only view of everything a term may read during a pass.
+#[derive(Copy, Clone)]
+pub struct Fields<'a, D: Dim> {
+    /// Positions.
+    pub x: &'a [D::V],
+    /// Velocities (prescribed velocity for wall particles).
+    pub u: &'a [D::V],
+    /// Velocity seen by viscous terms: u for fluid, the extrapolated ghost velocity for walls.
+    pub u_visc: &'a [D::V],
+    /// Densities.
+    pub rho: &'a [f64],
+    /// Pressures.
+    pub p: &'a [f64],
+    /// Masses.
+    pub m: &'a [f64],
+    /// Kinds.
+    pub kind: &'a [Kind],
+    /// Pre-pass results.
+    pub aux: &'a Aux<D>,
+    /// Simulated time.
+    pub t: f64,
+}
+
+impl<'a, D: Dim> Fields<'a, D> {
+    /// Volume V_i = m_i / ρ_i.
+    #[inline(always)]
+    pub fn vol(&self, i: usize) -> f64 {
+        self.m[i] / self.rho[i]
+    }
+    /// True for fluid particles.
+    #[inline(always)]
+    pub fn is_fluid(&self, i: usize) -> bool {
+        self.kind[i] == Kind::Fluid
+    }
+}
+
+/// Pre-pass results a term needs (a small bit set).
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+pub struct Needs(pub u32);
+
+impl Needs {
+    /// Nothing.
+    pub const NONE: Needs = Needs(0);
+    /// Renormalisation matrix and λ.
+    pub const RENORMALISATION: Needs = Needs(1);
+    /// Renormalised density gradient (implies the matrix).
+    pub const GRAD_RHO: Needs = Needs(2 | 1);
+    /// Renormalised pressure gradient (implies the matrix).
+    pub const GRAD_P: Needs = Needs(4 | 1);
+    /// Renormalised velocity gradient (implies the matrix) and divergence.
+    pub const GRAD_U: Needs = Needs(8 | 1 | 64);
+    /// Kernel-gradient-sum normals and free-surface flags (implies the matrix).
+    pub const FREE_SURFACE: Needs = Needs(16 | 1);
+    /// A position-correction velocity δu.
+    pub const DELTA_U: Needs = Needs(32);
+    /// Velocity divergence.
+    pub const DIV_U: Needs = Needs(64);
+    /// Union.
+    pub const fn union(self, o: Needs) -> Needs {
+        Needs(self.0 | o.0)
+    }
+    /// True when every bit of `o` is set.
+    pub const fn contains(self, o: Needs) -> bool {
+        self.0 & o.0 == o.0
+    }
+    /// True when any bit of `o` is set.
+    pub const fn any(self, o: Needs) -> bool {
+        self.0 & o.0 != 0
+    }
+}
+
+/// Whether a term belongs to the standard SPH part Q or the numerical diffusion D
+/// of the seed's split dw/dt = Q + D.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum TermClass {
+    /// Q: evaluated at every stage.
+    Standard,
+    /// D: frozen through the stages of RK4 with frozen diffusion.
+    Diffusive,
+}
+
+/// What one evaluation computes and where it puts it.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum EvalMode {
+    /// Q + D together, into the first accumulator.
+    Combined,
+    /// Q into the first accumulator, D into the second.
+    Split,
+    /// Q only; diffusive terms are skipped.
+    StandardOnly,
+}
+
+/// A parameter of a term, for the resolved scheme description.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[serde(untagged)]
+pub enum Param {
+    /// A number.
+    Num(f64),
+    /// A word.
+    Text(String),
+    /// A vector.
+    Vec(Vec<f64>),
+}
+
+/// Name and parameters of an active term, as written to `summary.json`.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct TermInfo {
+    /// Kebab-case model name.
+    pub name: String,
+    /// Parameters, by name.
+    pub params: Vec<(String, Param)>,
+}
+
+impl TermInfo {
+    /// A term with no parameters.
+    pub fn new(name: &str) -> Self {
+        TermInfo {
+            name: name.to_string(),
+            params: Vec::new(),
+        }
+    }
+    /// Adds a numeric parameter.
+    pub fn num(mut self, key: &str, v: f64) -> Self {
+        self.params.push((key.to_string(), Param::Num(v)));
+        self
+    }
+    /// Adds a text parameter.
+    pub fn text(mut self, key: &str, v: &str) -> Self {
+        self.params
+            .push((key.to_string(), Param::Text(v.to_string())));
+        self
+    }
+    /// Adds a vector parameter.
+    pub fn vec(mut self, key: &str, v: Vec<f64>) -> Self {
+        self.params.push((key.to_string(), Param::Vec(v)));
+        self
+    }
+}
+
+/// A term of the right-hand side. Implementors override `pair` (the pairwise part),
+/// `particle` (a per-particle part) or both.
+pub trait Term<D: Dim>: Send + Sync {
+    /// Q or D.
+    fn class(&self) -> TermClass {
+        TermClass::Standard
+    }
+    /// Pre-pass results the term reads.
+    fn needs(&self) -> Needs {
+        Needs::NONE
+    }
+    /// Fields this term makes evolve (continuity: ρ; EDAC: p).
+    fn evolves(&self) -> Evolved {
+        Evolved::default()
+    }
+    /// Contribution of neighbour j to the rates of particle i (a fluid particle;
+    /// j may be fluid or wall).
+    /// Contribution of neighbour j to the rates of particle i.
+    #[inline(always)]
+    fn pair(&self, _f: &Fields<'_, D>, _g: &PairGeom<D>, _acc: &mut Rates<D>) {}
+    /// Per-particle part, after all pairs of particle i.
+    #[inline(always)]
+    fn particle(&self, _f: &Fields<'_, D>, _i: usize, _acc: &mut Rates<D>) {}
+    /// Upper bound on the time step this term imposes, if any.
+    fn dt_bound(&self) -> Option<f64> {
+        None
+    }
+    /// Describes the active parts (empty when switched off).
+    fn info(&self) -> Vec<TermInfo>;
+
+    /// Routes the pairwise part to the accumulator `mode` assigns to this term's class.
+    #[inline(always)]
+    fn pair_mode(
+        &self,
+        mode: EvalMode,
+        f: &Fields<'_, D>,
+        g: &PairGeom<D>,
+        q: &mut Rates<D>,
+        d: &mut Rates<D>,
+    ) {
+        match (mode, self.class()) {
+            (EvalMode::Combined, _) | (_, TermClass::Standard) => self.pair(f, g, q),
+            (EvalMode::Split, TermClass::Diffusive) => self.pair(f, g, d),
+            (EvalMode::StandardOnly, TermClass::Diffusive) => {}
+        }
+    }
+
+    /// Routes the per-particle part like [`Term::pair_mode`].
+    #[inline(always)]
+    fn particle_mode(
+        &self,
+        mode: EvalMode,
+        f: &Fields<'_, D>,
+        i: usize,
+        q: &mut Rates<D>,
+        d: &mut Rates<D>,
+    ) {
+        match (mode, self.class()) {
+            (EvalMode::Combined, _) | (_, TermClass::Standard) => self.particle(f, i, q),
+            (EvalMode::Split, TermClass::Diffusive) => self.particle(f, i, d),
+            (EvalMode::StandardOnly, TermClass::Diffusive) => {}
+        }
+    }
+}
+
+impl<D: Dim, T: Term<D>> Term<D> for Option<T> {
+    fn class(&self) -> TermClass {
+        self.as_ref().map_or(TermClass::Standard, |t| t.class())
+    }
+    fn needs(&self) -> Needs {
+        self.as_ref().map_or(Needs::NONE, |t| t.needs())
+    }
+    fn evolves(&self) -> Evolved {
+        self.as_ref().map_or(Evolved::default(), |t| t.evolves())
+    }
+    #[inline(always)]
+    fn pair(&self, f: &Fields<'_, D>, g: &PairGeom<D>, acc: &mut Rates<D>) {
+        if let Some(t) = self {
+            t.pair(f, g, acc)
+        }
+    }
+    #[inline(always)]
+    fn particle(&self, f: &Fields<'_, D>, i: usize, acc: &mut Rates<D>) {
+        if let Some(t) = self {
+            t.particle(f, i, acc)
+        }
+    }
+    fn dt_bound(&self) -> Option<f64> {
+        self.as_ref().and_then(|t| t.dt_bound())
+    }
+    fn info(&self) -> Vec<TermInfo> {
+        self.as_ref().map_or(Vec::new(), |t| t.info())
+    }
+    #[inline(always)]
+    fn pair_mode(
+        &self,
+        mode: EvalMode,
+        f: &Fields<'_, D>,
+        g: &PairGeom<D>,
+        q: &mut Rates<D>,
+        d: &mut Rates<D>,
+    ) {
+        if let Some(t) = self {
+            t.pair_mode(mode, f, g, q, d)
+        }
+    }
+    #[inline(always)]
+    fn particle_mode(
+        &self,
+        mode: EvalMode,
+        f: &Fields<'_, D>,
+        i: usize,
+        q: &mut Rates<D>,
+        d: &mut Rates<D>,
+    ) {
+        if let Some(t) = self {
+            t.particle_mode(mode, f, i, q, d)
+        }
+    }
+}
+
+fn or_evolved(a: Evolved, b: Evolved) -> Evolved {
+    Evolved {
+        rho: a.rho || b.rho,
+        p: a.p || b.p,
+        m: a.m || b.m,
+    }
+}
+
+fn min_bound(a: Option<f64>, b: Option<f64>) -> Option<f64> {
+    match (a, b) {
+        (Some(x), Some(y)) => Some(x.min(y)),
+        (x, None) => x,
+        (None, y) => y,
+    }
+}
+
+macro_rules! tuple_term {
+    ($($name:ident $idx:tt),+) => {
+        impl<D: Dim, $($name: Term<D>),+> Term<D> for ($($name,)+) {
+            fn needs(&self) -> Needs {
+                Needs::NONE$(.union(self.$idx.needs()))+
+            }
+            fn evolves(&self) -> Evolved {
+                let mut e = Evolved::default();
+                $(e = or_evolved(e, self.$idx.evolves());)+
+                e
+            }
+            #[inline(always)]
+            fn pair(&self, f: &Fields<'_, D>, g: &PairGeom<D>, acc: &mut Rates<D>) {
+                $(self.$idx.pair(f, g, acc);)+
+            }
+            #[inline(always)]
+            fn particle(&self, f: &Fields<'_, D>, i: usize, acc: &mut Rates<D>) {
+                $(self.$idx.particle(f, i, acc);)+
+            }
+            fn dt_bound(&self) -> Option<f64> {
+                let mut b = None;
+                $(b = min_bound(b, self.$idx.dt_bound());)+
+                b
+            }
+            fn info(&self) -> Vec<TermInfo> {
+                let mut v = Vec::new();
+                $(v.extend(self.$idx.info());)+
+                v
+            }
+            #[inline(always)]
+            fn pair_mode(&self, mode: EvalMode, f: &Fields<'_, D>, g: &PairGeom<D>, q: &mut Rates<D>, d: &mut Rates<D>) {
+                $(self.$idx.pair_mode(mode, f, g, q, d);)+
+            }
+            #[inline(always)]
+            fn particle_mode(&self, mode: EvalMode, f: &Fields<'_, D>, i: usize, q: &mut Rates<D>, d: &mut Rates<D>) {
+                $(self.$idx.particle_mode(mode, f, i, q, d);)+
+            }
+        }
+    };
+}
+
+tuple_term!(A 0);
+tuple_term!(A 0, B 1);
+tuple_term!(A 0, B 1, C 2);
+tuple_term!(A 0, B 1, C 2, E 3);
+tuple_term!(A 0, B 1, C 2, E 3, F 4);
+tuple_term!(A 0, B 1, C 2, E 3, F 4, G 5);
+tuple_term!(A 0, B 1, C 2, E 3, F 4, G 5, H 6);
+tuple_term!(A 0, B 1, C 2, E 3, F 4, G 5, H 6, I 7);
+tuple_term!(A 0, B 1, C 2, E 3, F 4, G 5, H 6, I 7, J 8);
+tuple_term!(A 0, B 1, C 2, E 3, F 4, G 5, H 6, I 7, J 8, K 9);
+
+/// A generic pair pass: the unit the solver's single neighbour loop executes.
+/// Pre-passes (wall extrapolation, renormalised gradients, shifting, density
+/// re-initialisation, probes) and the fused right-hand side are all `PairPass`es.
+pub trait PairPass<D: Dim>: Sync {
+    /// Per-particle accumulator.
+    type Acc: Copy + Send;
+    /// Per-particle result.
+    type Out: Send;
+    /// Whether particle i is computed (others keep their output untouched).
+    fn active(&self, f: &Fields<'_, D>, i: usize) -> bool;
+    /// Whether neighbour j contributes (default: every neighbour).
+    #[inline(always)]
+    fn accepts(&self, _f: &Fields<'_, D>, _j: usize) -> bool {
+        true
+    }
+    /// Fresh accumulator for particle i.
+    fn init(&self, f: &Fields<'_, D>, i: usize) -> Self::Acc;
+    /// Contribution of neighbour j (j ≠ i).
+    fn pair(&self, f: &Fields<'_, D>, g: &PairGeom<D>, acc: &mut Self::Acc);
+    /// Self-contribution W(0) of particle i, for passes that need it (default: none).
+    #[inline(always)]
+    fn self_term(&self, _f: &Fields<'_, D>, _i: usize, _w0: f64, _acc: &mut Self::Acc) {}
+    /// Turns the accumulator into the output.
+    fn finish(&self, f: &Fields<'_, D>, i: usize, acc: Self::Acc, out: &mut Self::Out);
+}
+
+/// Rates of Q and D for one particle, as filled by the fused right-hand-side pass.
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
+pub struct RatePair<D: Dim> {
+    /// Standard part Q (or Q + D in [`EvalMode::Combined`]).
+    pub q: Rates<D>,
+    /// Numerical-diffusion part D ([`EvalMode::Split`] only).
+    pub d: Rates<D>,
+}
+
+/// The fused right-hand side of a term set, as a [`PairPass`] over fluid particles.
+pub struct RhsPass<'t, D: Dim, T: Term<D>> {
+    /// The composed terms.
+    pub terms: &'t T,
+    /// What to evaluate.
+    pub mode: EvalMode,
+    /// Marker.
+    pub _d: std::marker::PhantomData<D>,
+}
+
+impl<'t, D: Dim, T: Term<D>> PairPass<D> for RhsPass<'t, D, T> {
+    type Acc = RatePair<D>;
+    type Out = RatePair<D>;
+    #[inline(always)]
+    fn active(&self, f: &Fields<'_, D>, i: usize) -> bool {
+        f.is_fluid(i)
+    }
+    #[inline(always)]
+    fn init(&self, _f: &Fields<'_, D>, _i: usize) -> RatePair<D> {
+        RatePair::default()
+    }
+    #[inline(always)]
+    fn pair(&self, f: &Fields<'_, D>, g: &PairGeom<D>, acc: &mut RatePair<D>) {
+        self.terms
+            .pair_mode(self.mode, f, g, &mut acc.q, &mut acc.d);
+    }
+    #[inline(always)]
+    fn finish(&self, f: &Fields<'_, D>, i: usize, mut acc: RatePair<D>, out: &mut RatePair<D>) {
+        self.terms
+            .particle_mode(self.mode, f, i, &mut acc.q, &mut acc.d);
+        // Advection velocity: dx/dt = u + δu (+ any correction the terms added).
+        acc.q.dx += f.u[i];
+        if let Some(du) = f.aux.delta_u.get(i) {
+            acc.q.dx += *du;
+        }
+        match self.mode {
+            // Keep the frozen D of the first stage.
+            EvalMode::StandardOnly => out.q = acc.q,
+            _ => *out = acc,
+        }
+    }
+}
+
+/// Helper for terms: |r|² regularised by η² = (0.01 h)², as in Monaghan 1992 and Morris et al. 1997.
+#[inline(always)]
+pub fn eta2(h: f64) -> f64 {
+    0.01 * h * h
+}
+
+/// Identity-sized zero matrix of a dimension (convenience for passes).
+#[inline(always)]
+pub fn zero_matrix<D: Dim>() -> D::M {
+    <D::M as Matrix>::ZERO
+}
+
+/// Zero vector of a dimension (convenience for passes).
+#[inline(always)]
+pub fn zero_vector<D: Dim>() -> D::V {
+    <D::V as Vector>::ZERO
+}

@@ -1,0 +1,60 @@
+//! Symplectic kick-drift-kick (velocity Verlet) with one evaluation per step:
+//!
+//! x^{n+1} = x^n + Δt (ẋ^n + ½Δt u̇^n),
+//! w̃^{n+1} = w^n + Δt ẇ^n               (Euler prediction of u, ρ, p, m),
+//! ẇ^{n+1} = F(x^{n+1}, w̃^{n+1}),
+//! w^{n+1} = w^n + ½Δt (ẇ^n + ẇ^{n+1}),
+//!
+//! where w = (u, ρ, p, m). The rates of the end of a step are reused at the start
+//! of the next (first-same-as-last), so a step costs one evaluation. For a
+//! separable Hamiltonian (u̇ = a(x)) this is exactly velocity Verlet, symplectic
+//! and time-reversible; the velocity-dependent terms of SPH enter through the
+//! O(Δt²) prediction, which keeps the scheme second order.
+//! Reference: L. Verlet, Phys. Rev. 159 (1967) 98; for SPH, J. J. Monaghan,
+//! "Smoothed particle hydrodynamics", Rep. Prog. Phys. 68 (2005) 1703–1759, §11.
+
+use crate::update::apply;
+use sph_core::{Dim, EvalMode, Rates, State, System};
+
+/// One kick-drift-kick step.
+pub fn step<D: Dim, S: System<D>>(
+    sys: &mut S,
+    dt: f64,
+    w0: &mut State<D>,
+    prev: &mut Vec<Rates<D>>,
+) {
+    let t = sys.time();
+    if !sys.rates_valid() {
+        sys.evaluate(EvalMode::Combined);
+    }
+    {
+        let parts = sys.parts();
+        w0.clone_from_state(parts.state);
+        prev.clear();
+        prev.extend(parts.rates.iter().map(|r| r.q));
+        let pr: &[Rates<D>] = prev;
+        apply(parts, w0, dt, true, |i| {
+            let mut r = pr[i];
+            r.dx += r.du * (0.5 * dt);
+            r
+        });
+    }
+    sys.state_changed();
+    sys.set_time(t + dt);
+    sys.evaluate(EvalMode::Combined);
+    {
+        let parts = sys.parts();
+        let rates = parts.rates;
+        let pr: &[Rates<D>] = prev;
+        apply(parts, w0, dt, false, |i| {
+            let mut r = pr[i].add_scaled(&rates[i].q, 1.0);
+            r.du *= 0.5;
+            r.drho *= 0.5;
+            r.dp *= 0.5;
+            r.dm *= 0.5;
+            r
+        });
+    }
+    sys.state_changed();
+    sys.keep_rates();
+}

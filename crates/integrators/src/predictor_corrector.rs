@@ -1,0 +1,34 @@
+//! Explicit midpoint predictor–corrector (two evaluations per step):
+//!
+//! w^{n+½} = w^n + ½Δt F(w^n),   w^{n+1} = w^n + Δt F(w^{n+½}),
+//!
+//! with w = (x, u, ρ, p, m). Second order.
+//! Reference: J. J. Monaghan, "On the problem of penetration in particle methods",
+//! J. Comput. Phys. 82 (1989) 1–15 (the predictor–corrector used in early SPH).
+
+use crate::update::apply;
+use sph_core::{Dim, EvalMode, State, System};
+
+/// One predictor–corrector step.
+pub fn step<D: Dim, S: System<D>>(sys: &mut S, dt: f64, w0: &mut State<D>) {
+    let t = sys.time();
+    if !sys.rates_valid() {
+        sys.evaluate(EvalMode::Combined);
+    }
+    {
+        let parts = sys.parts();
+        w0.clone_from_state(parts.state);
+        let rates = parts.rates;
+        apply(parts, w0, 0.5 * dt, true, |i| rates[i].q);
+    }
+    sys.state_changed();
+    sys.set_time(t + 0.5 * dt);
+    sys.evaluate(EvalMode::Combined);
+    {
+        let parts = sys.parts();
+        let rates = parts.rates;
+        apply(parts, w0, dt, true, |i| rates[i].q);
+    }
+    sys.state_changed();
+    sys.set_time(t + dt);
+}

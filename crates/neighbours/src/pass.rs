@@ -1,0 +1,76 @@
+//! The pair loop: executes a [`PairPass`] over all particles in parallel.
+
+use crate::CellList;
+use rayon::prelude::*;
+use sph_core::{Dim, Fields, PairGeom, PairPass};
+use sph_kernels::Kernel;
+
+/// Particles per rayon work item in a pair pass.
+const MIN_LEN: usize = 128;
+
+impl<D: Dim> CellList<D> {
+    /// Runs `pass` for every active particle: gathers its neighbours, evaluates the
+    /// kernel once per pair, and writes `out[i]`. This is the one neighbour loop of
+    /// the workspace.
+    pub fn run_pass<K: Kernel, P: PairPass<D>>(
+        &self,
+        kernel: &K,
+        f: &Fields<'_, D>,
+        pass: &P,
+        out: &mut [P::Out],
+    ) {
+        out.par_iter_mut()
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .for_each(|(i, o)| self.gather(kernel, f, pass, i, o));
+    }
+
+    /// Serial variant of [`CellList::run_pass`] (reference and small sets).
+    pub fn run_pass_serial<K: Kernel, P: PairPass<D>>(
+        &self,
+        kernel: &K,
+        f: &Fields<'_, D>,
+        pass: &P,
+        out: &mut [P::Out],
+    ) {
+        for (i, o) in out.iter_mut().enumerate() {
+            self.gather(kernel, f, pass, i, o);
+        }
+    }
+
+    #[inline(always)]
+    fn gather<K: Kernel, P: PairPass<D>>(
+        &self,
+        kernel: &K,
+        f: &Fields<'_, D>,
+        pass: &P,
+        i: usize,
+        o: &mut P::Out,
+    ) {
+        if !pass.active(f, i) {
+            return;
+        }
+        let mut acc = pass.init(f, i);
+        pass.self_term(f, i, kernel.w(0.0), &mut acc);
+        self.for_each_neighbour(f.x, i, |j, r_ij, r2| {
+            if !pass.accepts(f, j) {
+                return;
+            }
+            let r = r2.sqrt();
+            let (w, dw) = kernel.w_dw(r);
+            // r > 0 for distinct particles; coincident ones get no gradient.
+            let s = if r > 0.0 { dw / r } else { 0.0 };
+            let g = PairGeom {
+                i,
+                j,
+                r_ij,
+                r2,
+                r,
+                w,
+                grad_w: r_ij * s,
+            };
+            pass.pair(f, &g, &mut acc);
+        });
+        pass.finish(f, i, acc, o);
+    }
+}

@@ -1,0 +1,53 @@
+//! Artificial viscosity of Monaghan & Gingold (1983), in the form of Monaghan (1992):
+//!
+//! du_i/dt = −Σ_j m_j Π_ij ∇_iW_ij,
+//! Π_ij = −α c̄_ij μ_ij / ρ̄_ij  if u_ij·r_ij < 0, else 0,
+//! μ_ij = h u_ij·r_ij / (|r_ij|² + η²),  η² = 0.01 h²,
+//!
+//! with u_ij = u_i − u_j, c̄_ij and ρ̄_ij the pair means of sound speed and density.
+//! Wall neighbours enter with their ghost velocity (Adami et al. 2012).
+//! Time-step bound (the seed): Δt_v = (1/α) h/c0.
+//! References: J. J. Monaghan & R. A. Gingold, "Shock simulation by the particle
+//! method SPH", J. Comput. Phys. 52 (1983) 374–389; J. J. Monaghan, Annu. Rev.
+//! Astron. Astrophys. 30 (1992) 543–574.
+
+use sph_core::term::eta2;
+use sph_core::{
+    Dim, Eos, EquationOfState, Fields, PairGeom, Rates, Term, TermClass, TermInfo, Vector,
+};
+
+/// Monaghan–Gingold artificial viscosity with coefficient α.
+#[derive(Copy, Clone, Debug)]
+pub struct ArtificialViscosity {
+    /// Dimensionless coefficient α.
+    pub alpha: f64,
+    /// Smoothing length h.
+    pub h: f64,
+    /// Equation of state (sound speeds).
+    pub eos: Eos,
+}
+
+impl<D: Dim> Term<D> for ArtificialViscosity {
+    fn class(&self) -> TermClass {
+        TermClass::Diffusive
+    }
+    #[inline(always)]
+    fn pair(&self, f: &Fields<'_, D>, g: &PairGeom<D>, acc: &mut Rates<D>) {
+        let (i, j) = (g.i, g.j);
+        let u_ij = f.u_visc[i] - f.u_visc[j];
+        let ur = u_ij.dot(g.r_ij);
+        if ur < 0.0 {
+            let mu = self.h * ur / (g.r2 + eta2(self.h));
+            let c = 0.5 * (self.eos.sound_speed(f.rho[i]) + self.eos.sound_speed(f.rho[j]));
+            let rho = 0.5 * (f.rho[i] + f.rho[j]);
+            let pi_ij = -self.alpha * c * mu / rho;
+            acc.du -= g.grad_w * (f.m[j] * pi_ij);
+        }
+    }
+    fn dt_bound(&self) -> Option<f64> {
+        (self.alpha > 0.0).then(|| self.h / (self.alpha * self.eos.c0()))
+    }
+    fn info(&self) -> Vec<TermInfo> {
+        vec![TermInfo::new("artificial-viscosity").num("alpha", self.alpha)]
+    }
+}

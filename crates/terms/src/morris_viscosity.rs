@@ -1,0 +1,41 @@
+//! Laminar viscosity of Morris, Fox & Zhu (1997):
+//!
+//! du_i/dt = Σ_j m_j (μ_i + μ_j) / (ρ_i ρ_j) · (r_ij·∇_iW_ij) / (|r_ij|² + η²) · u_ij,
+//!
+//! with μ = ρν the dynamic viscosity, u_ij = u_i − u_j and η² = 0.01 h².
+//! Wall neighbours enter with their ghost velocity (no-slip: 2u_w − ũ).
+//! Time-step bound: Δt_v = K_ν h²/ν with K_ν = 0.125 (Morris et al. 1997).
+//! Reference: J. P. Morris, P. J. Fox, Y. Zhu, "Modeling low Reynolds number
+//! incompressible flows using SPH", J. Comput. Phys. 136 (1997) 214–226.
+
+use sph_core::term::eta2;
+use sph_core::{Dim, Fields, PairGeom, Rates, Term, TermInfo, Vector};
+
+/// Morris et al. (1997) laminar viscosity with kinematic viscosity ν.
+#[derive(Copy, Clone, Debug)]
+pub struct MorrisViscosity {
+    /// Kinematic viscosity ν.
+    pub nu: f64,
+    /// Smoothing length h.
+    pub h: f64,
+    /// Time-step coefficient K_ν of Δt_v = K_ν h²/ν.
+    pub k_nu: f64,
+}
+
+impl<D: Dim> Term<D> for MorrisViscosity {
+    #[inline(always)]
+    fn pair(&self, f: &Fields<'_, D>, g: &PairGeom<D>, acc: &mut Rates<D>) {
+        let (i, j) = (g.i, g.j);
+        let u_ij = f.u_visc[i] - f.u_visc[j];
+        // (μ_i + μ_j)/(ρ_i ρ_j) with μ = ρν.
+        let mu = self.nu * (f.rho[i] + f.rho[j]) / (f.rho[i] * f.rho[j]);
+        let s = f.m[j] * mu * g.r_ij.dot(g.grad_w) / (g.r2 + eta2(self.h));
+        acc.du += u_ij * s;
+    }
+    fn dt_bound(&self) -> Option<f64> {
+        (self.nu > 0.0).then(|| self.k_nu * self.h * self.h / self.nu)
+    }
+    fn info(&self) -> Vec<TermInfo> {
+        vec![TermInfo::new("morris-viscosity").num("nu", self.nu)]
+    }
+}
