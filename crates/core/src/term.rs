@@ -168,13 +168,26 @@ pub enum Param {
     Vec(Vec<f64>),
 }
 
-/// Name and parameters of an active term, as written to `summary.json`.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+/// Name and parameters of an active term, as written to `summary.json`
+/// (serialised as a map: `{"name": ..., "<param>": ...}`).
+#[derive(Clone, Debug, PartialEq)]
 pub struct TermInfo {
     /// Kebab-case model name.
     pub name: String,
     /// Parameters, by name.
     pub params: Vec<(String, Param)>,
+}
+
+impl serde::Serialize for TermInfo {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(Some(self.params.len() + 1))?;
+        m.serialize_entry("name", &self.name)?;
+        for (k, v) in &self.params {
+            m.serialize_entry(k, v)?;
+        }
+        m.end()
+    }
 }
 
 impl TermInfo {

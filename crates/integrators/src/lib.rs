@@ -13,7 +13,7 @@ use sph_core::{Dim, Rates, State, System};
 
 /// Integrator names for scheme files.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[serde(rename_all(serialize = "kebab-case"))]
 pub enum IntegratorKind {
     /// Kick-drift-kick (velocity Verlet), one evaluation per step.
     #[default]
@@ -68,6 +68,11 @@ impl<D: Dim> Integrator<D> {
             w0: State::default(),
             k: Vec::new(),
         }
+    }
+
+    /// The state at the start of the latest step (the last good state when a step fails).
+    pub fn start_state_mut(&mut self) -> &mut State<D> {
+        &mut self.w0
     }
 
     /// Advances `sys` by one step of size `dt`.

@@ -60,7 +60,7 @@ pub trait Kernel: Copy + Send + Sync + std::fmt::Debug + 'static {
 
 /// Kernel names for scheme files.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[serde(rename_all(serialize = "kebab-case"))]
 pub enum KernelKind {
     /// Wendland C2 (default).
     #[default]

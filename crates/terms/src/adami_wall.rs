@@ -14,7 +14,7 @@ use sph_core::{Dim, Eos, EquationOfState, Fields, Kind, PairGeom, PairPass, Vect
 
 /// No-slip or free-slip walls.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[serde(rename_all(serialize = "kebab-case"))]
 pub enum WallSlip {
     /// Zero relative velocity at the wall.
     #[default]

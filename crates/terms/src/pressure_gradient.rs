@@ -12,7 +12,7 @@ use sph_core::{Dim, Fields, PairGeom, Rates, Term, TermInfo};
 
 /// Which symmetric form.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[serde(rename_all(serialize = "kebab-case"))]
 pub enum PressureForm {
     /// −Σ m_j (p_i/ρ_i² + p_j/ρ_j²) ∇W.
     #[default]

@@ -1,0 +1,73 @@
+//! `sph`: run scenes, list scheme presets, export runs to VTK, benchmark.
+
+mod bench;
+mod presets;
+mod run;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Weakly-compressible SPH with switchable numerical-diffusion models.
+#[derive(Parser)]
+#[command(name = "sph", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Run a scene with a scheme; writes run.mcap, series.csv and summary.json.
+    Run(run::RunArgs),
+    /// List the scheme presets, one per line.
+    Schemes,
+    /// Export a recorded run.
+    Export {
+        #[command(subcommand)]
+        what: Export,
+    },
+    /// Measure particle-steps per second (no output files).
+    Bench(bench::BenchArgs),
+}
+
+#[derive(Subcommand)]
+enum Export {
+    /// Write one .vtp file per snapshot and a .pvd series for ParaView.
+    Vtk {
+        /// The run file (run.mcap).
+        run: PathBuf,
+        /// Output folder.
+        #[arg(long, default_value = "vtk")]
+        out: PathBuf,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.cmd {
+        Cmd::Run(a) => run::run(a),
+        Cmd::Schemes => {
+            for (name, text) in presets::PRESETS {
+                match sph_scene::parse_scheme(name, text, &[]) {
+                    Ok((s, _)) => println!("{:<24} {}", s.name, s.description),
+                    Err(e) => println!("{name:<24} (invalid preset: {e})"),
+                }
+            }
+            ExitCode::SUCCESS
+        }
+        Cmd::Export {
+            what: Export::Vtk { run, out },
+        } => match sph_io::export_vtk(&run, &out) {
+            Ok(n) => {
+                println!("wrote {n} snapshots to {}/particles.pvd", out.display());
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(2)
+            }
+        },
+        Cmd::Bench(a) => bench::bench(a),
+    }
+}

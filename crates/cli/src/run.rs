@@ -1,0 +1,169 @@
+//! `sph run`.
+
+use crate::presets;
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use sph_scene::{parse_override, parse_scene, validate, ConfigError, Scene, SchemeSpec};
+use sph_solver::Status;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Instant;
+
+/// Arguments of `sph run`.
+#[derive(Args)]
+pub struct RunArgs {
+    /// Scene file (RON).
+    pub scene: PathBuf,
+    /// Scheme preset name (see `sph schemes`) or a scheme file.
+    #[arg(long, default_value = "plain-wcsph")]
+    pub scheme: String,
+    /// Override a field by its dotted path, e.g. `dx=0.02`, `fluid.rho0=998`,
+    /// `scheme.artificial_viscosity.alpha=0.05`. Repeatable.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// End time (overrides the scene's `t_end`).
+    #[arg(long)]
+    pub t_end: Option<f64>,
+    /// Output folder (default: out/<scene>-<scheme>/).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Reads, overrides and validates a scene and scheme; every error is printed.
+pub fn load(
+    scene: &Path,
+    scheme: &str,
+    set: &[String],
+    t_end: Option<f64>,
+) -> Result<(Scene, SchemeSpec), Vec<ConfigError>> {
+    let mut sets = Vec::new();
+    for s in set {
+        sets.push(parse_override(s).map_err(|e| vec![e])?);
+    }
+    if let Some(t) = t_end {
+        sets.push(("t_end".into(), format!("{t:?}")));
+    }
+    let label = scene.display().to_string();
+    let text = std::fs::read_to_string(scene).map_err(|e| {
+        vec![ConfigError {
+            file: label.clone(),
+            line: 0,
+            col: 0,
+            field: "(file)".into(),
+            message: e.to_string(),
+        }]
+    })?;
+    let (scene, ssrc) = parse_scene(&label, &text, &sets).map_err(|e| vec![e])?;
+    let (scheme, ksrc) = presets::load(scheme, &sets).map_err(|e| vec![e])?;
+    validate(&scene, &ssrc, &scheme, &ksrc)?;
+    Ok((scene, scheme))
+}
+
+/// Installs the rayon pool.
+pub fn threads(n: Option<usize>) -> usize {
+    if let Some(n) = n {
+        let _ = rayon::ThreadPoolBuilder::new()
+            .num_threads(n.max(1))
+            .build_global();
+    }
+    rayon::current_num_threads()
+}
+
+/// `sph run`: exit 0 when ok, 3 when unstable, 130 when interrupted, 2 on bad input.
+pub fn run(a: RunArgs) -> ExitCode {
+    let (scene, scheme) = match load(&a.scene, &a.scheme, &a.set, a.t_end) {
+        Ok(x) => x,
+        Err(errs) => {
+            for e in errs {
+                eprintln!("error: {e}");
+            }
+            return ExitCode::from(2);
+        }
+    };
+    let threads = threads(a.threads);
+    let out = a
+        .out
+        .unwrap_or_else(|| PathBuf::from(format!("out/{}-{}", scene.name, scheme.name)));
+    let probe_names: Vec<String> = scene.probes.iter().map(|p| p.name().to_string()).collect();
+    let mut outputs = match sph_io::RunOutputs::create(&out, &probe_names) {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("error: cannot write to {}: {e}", out.display());
+            return ExitCode::from(2);
+        }
+    };
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = stop.clone();
+        let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
+    }
+    if !a.quiet {
+        let bar = ProgressBar::new(1000);
+        bar.set_style(
+            ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] {wide_bar} {msg} ETA {eta}",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        let t_end = scene.t_end;
+        let start = Instant::now();
+        outputs.on_progress = Some(Box::new(move |t, steps| {
+            bar.set_position(((t / t_end) * 1000.0).clamp(0.0, 1000.0) as u64);
+            let sps = steps as f64 / start.elapsed().as_secs_f64().max(1e-9);
+            bar.set_message(format!(
+                "t = {t:.4}/{t_end} s, {steps} steps, {sps:.0} steps/s"
+            ));
+            if t >= t_end {
+                bar.finish_and_clear();
+            }
+        }));
+    }
+    let result = sph_solver::run_scene(&scene, &scheme, stop, &mut outputs);
+    let finish = outputs.finish();
+    outputs.on_progress = None;
+    let report = match result {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    if let Err(e) = finish {
+        eprintln!("error: finishing run.mcap: {e}");
+    }
+    let summary = sph_io::Summary::new(&scene.name, scene.dimension, &report, threads);
+    let json = serde_json::to_string_pretty(&summary).unwrap_or_default();
+    if let Err(e) = std::fs::write(out.join("summary.json"), json) {
+        eprintln!("error: writing summary.json: {e}");
+        return ExitCode::from(2);
+    }
+    println!(
+        "{}: {} with {} — {} particles ({} fluid), {} steps to t = {:.4}, {:.1} s, {:.2} M particle-steps/s, status {:?}",
+        out.display(),
+        scene.name,
+        scheme.name,
+        summary.particles,
+        summary.fluid_particles,
+        summary.steps,
+        summary.t_end,
+        summary.wall_seconds,
+        summary.particle_steps_per_second / 1e6,
+        summary.status
+    );
+    match report.outcome.status {
+        Status::Ok => ExitCode::SUCCESS,
+        Status::Unstable => {
+            eprintln!("unstable: {}", report.outcome.reason.unwrap_or_default());
+            ExitCode::from(3)
+        }
+        Status::Interrupted => ExitCode::from(130),
+    }
+}

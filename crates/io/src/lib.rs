@@ -1,0 +1,23 @@
+//! Run outputs.
+//!
+//! * `run.mcap`: particle snapshots as `foxglove.PointCloud` (JSON schema
+//!   encoding) on `/particles`, and global diagnostics as JSON on
+//!   `/diagnostics`. Each message is flushed as it is written, so the file stays
+//!   readable when a run is interrupted or stops on an error.
+//! * `series.csv`: one row per output time.
+//! * `summary.json`: the resolved scheme and the run's figures.
+//! * VTK export of `run.mcap` for ParaView.
+
+mod mcap_out;
+mod point_cloud;
+mod read;
+mod series;
+mod summary;
+mod vtk;
+
+pub use mcap_out::RunOutputs;
+pub use point_cloud::{PointCloud, POINT_FIELDS};
+pub use read::{read_run, RunRecording, SnapshotData};
+pub use series::SeriesWriter;
+pub use summary::{Summary, TimerShares};
+pub use vtk::export_vtk;

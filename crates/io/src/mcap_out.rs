@@ -1,0 +1,131 @@
+//! `run.mcap` and `series.csv` as an [`Observer`] of the time loop.
+
+use crate::point_cloud::{PointCloud, SCHEMA};
+use crate::series::SeriesWriter;
+use sph_core::Dim;
+use sph_solver::{Diagnostics, Observer, Snapshot};
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::{self, BufWriter};
+use std::path::Path;
+
+fn to_io(e: mcap::McapError) -> io::Error {
+    io::Error::other(e.to_string())
+}
+
+/// Writes `run.mcap` and `series.csv` while a run goes.
+pub struct RunOutputs {
+    mcap: Option<mcap::Writer<BufWriter<File>>>,
+    particles: u16,
+    diagnostics: u16,
+    seq: u32,
+    series: SeriesWriter,
+    /// Snapshots written.
+    pub snapshots: usize,
+    /// Optional progress callback (time, steps).
+    pub on_progress: Option<Box<dyn FnMut(f64, usize)>>,
+}
+
+impl RunOutputs {
+    /// Creates `dir/run.mcap` and `dir/series.csv` with the given probe columns.
+    pub fn create(dir: &Path, probe_names: &[String]) -> io::Result<Self> {
+        std::fs::create_dir_all(dir)?;
+        let file = BufWriter::new(File::create(dir.join("run.mcap"))?);
+        let mut w = mcap::WriteOptions::new()
+            .compression(None)
+            .profile("")
+            .create(file)
+            .map_err(to_io)?;
+        let pc = w
+            .add_schema("foxglove.PointCloud", "jsonschema", SCHEMA.as_bytes())
+            .map_err(to_io)?;
+        let particles = w
+            .add_channel(pc, "/particles", "json", &BTreeMap::new())
+            .map_err(to_io)?;
+        let mut props = String::from(
+            r#""time":{"type":"number"},"dt":{"type":"number"},"kinetic_energy":{"type":"number"},"potential_energy":{"type":"number"},"mass":{"type":"number"}"#,
+        );
+        for n in probe_names {
+            props.push_str(&format!(r#","{}":{{"type":"number"}}"#, n.replace('"', "")));
+        }
+        let ds =
+            format!(r#"{{"title":"sph.Diagnostics","type":"object","properties":{{{props}}}}}"#);
+        let dschema = w
+            .add_schema("sph.Diagnostics", "jsonschema", ds.as_bytes())
+            .map_err(to_io)?;
+        let diagnostics = w
+            .add_channel(dschema, "/diagnostics", "json", &BTreeMap::new())
+            .map_err(to_io)?;
+        w.flush().map_err(to_io)?;
+        Ok(RunOutputs {
+            mcap: Some(w),
+            particles,
+            diagnostics,
+            seq: 0,
+            series: SeriesWriter::create(&dir.join("series.csv"), probe_names)?,
+            snapshots: 0,
+            on_progress: None,
+        })
+    }
+
+    fn write(&mut self, channel: u16, t: f64, data: &[u8]) -> io::Result<()> {
+        let w = self
+            .mcap
+            .as_mut()
+            .ok_or_else(|| io::Error::other("run.mcap already finished"))?;
+        let ns = (t.max(0.0) * 1e9).round() as u64;
+        w.write_to_known_channel(
+            &mcap::records::MessageHeader {
+                channel_id: channel,
+                sequence: self.seq,
+                log_time: ns,
+                publish_time: ns,
+            },
+            data,
+        )
+        .map_err(to_io)?;
+        self.seq += 1;
+        // Close the chunk so that the file is readable up to here.
+        w.flush().map_err(to_io)
+    }
+
+    /// Writes the MCAP summary and closes the files.
+    pub fn finish(&mut self) -> io::Result<()> {
+        if let Some(mut w) = self.mcap.take() {
+            w.finish().map_err(to_io)?;
+        }
+        self.series.flush()
+    }
+}
+
+impl<D: Dim> Observer<D> for RunOutputs {
+    fn diagnostics(&mut self, d: &Diagnostics) -> io::Result<()> {
+        self.series.row(d)?;
+        let mut m = serde_json::Map::new();
+        m.insert("time".into(), d.time.into());
+        m.insert("dt".into(), d.dt.into());
+        m.insert("kinetic_energy".into(), d.kinetic_energy.into());
+        m.insert("potential_energy".into(), d.potential_energy.into());
+        m.insert("mass".into(), d.mass.into());
+        for (k, v) in &d.probes {
+            m.insert(k.clone(), serde_json::Value::from(*v));
+        }
+        let bytes = serde_json::to_vec(&m).map_err(io::Error::other)?;
+        let ch = self.diagnostics;
+        self.write(ch, d.time, &bytes)
+    }
+
+    fn snapshot(&mut self, t: f64, s: &Snapshot<'_, D>) -> io::Result<()> {
+        let pc = PointCloud::from_snapshot(t, s);
+        let bytes = serde_json::to_vec(&pc).map_err(io::Error::other)?;
+        let ch = self.particles;
+        self.snapshots += 1;
+        self.write(ch, t, &bytes)
+    }
+
+    fn progress(&mut self, t: f64, steps: usize) {
+        if let Some(f) = self.on_progress.as_mut() {
+            f(t, steps);
+        }
+    }
+}

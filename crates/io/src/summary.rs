@@ -1,0 +1,105 @@
+//! `summary.json`.
+
+use serde::Serialize;
+use sph_solver::{ResolvedScheme, RunReport, Status};
+
+/// Share of the time loop spent in each phase.
+#[derive(Serialize, Debug, Clone)]
+pub struct TimerShares {
+    /// Neighbour-list builds and reordering, seconds.
+    pub neighbours: f64,
+    /// Wall extrapolation pre-pass, seconds.
+    pub walls: f64,
+    /// Renormalisation pre-pass, seconds.
+    pub renormalisation: f64,
+    /// Fused pair pass, seconds.
+    pub pairs: f64,
+}
+
+/// The contents of `summary.json`.
+#[derive(Serialize, Debug, Clone)]
+pub struct Summary {
+    /// Scene name.
+    pub scene: String,
+    /// The resolved composition: every active term with its parameters.
+    pub scheme: ResolvedScheme,
+    /// 2 or 3.
+    pub dimension: usize,
+    /// All particles (fluid and wall).
+    pub particles: usize,
+    /// Fluid particles.
+    pub fluid_particles: usize,
+    /// Time steps taken.
+    pub steps: usize,
+    /// Right-hand-side evaluations.
+    pub rhs_evaluations: usize,
+    /// Simulated time reached.
+    pub t_end: f64,
+    /// Wall-clock time of the time loop.
+    pub wall_seconds: f64,
+    /// particles × steps / wall seconds.
+    pub particle_steps_per_second: f64,
+    /// fluid particles × steps / wall seconds.
+    pub fluid_particle_steps_per_second: f64,
+    /// (m_end − m_start) / m_start over fluid particles.
+    pub mass_relative_drift: f64,
+    /// `ok`, `unstable` or `interrupted`.
+    pub status: Status,
+    /// Why the run stopped, when not ok.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
+    /// Smallest and largest time step.
+    pub dt_min: f64,
+    /// Largest time step.
+    pub dt_max: f64,
+    /// Neighbour-list builds.
+    pub neighbour_builds: usize,
+    /// Seconds per phase.
+    pub timers: TimerShares,
+    /// Rayon threads.
+    pub threads: usize,
+}
+
+impl Summary {
+    /// Assembles the summary of a run.
+    pub fn new(scene: &str, dimension: usize, r: &RunReport, threads: usize) -> Self {
+        let o = &r.outcome;
+        let ps = |n: usize| {
+            if o.wall_seconds > 0.0 {
+                n as f64 * o.steps as f64 / o.wall_seconds
+            } else {
+                0.0
+            }
+        };
+        Summary {
+            scene: scene.to_string(),
+            scheme: r.scheme.clone(),
+            dimension,
+            particles: r.particles.0,
+            fluid_particles: r.particles.1,
+            steps: o.steps,
+            rhs_evaluations: r.evaluations,
+            t_end: o.t,
+            wall_seconds: o.wall_seconds,
+            particle_steps_per_second: ps(r.particles.0),
+            fluid_particle_steps_per_second: ps(r.particles.1),
+            mass_relative_drift: if o.mass.0 != 0.0 {
+                (o.mass.1 - o.mass.0) / o.mass.0
+            } else {
+                0.0
+            },
+            status: o.status,
+            reason: o.reason.clone(),
+            dt_min: o.dt_range.0,
+            dt_max: o.dt_range.1,
+            neighbour_builds: r.neighbour_builds,
+            timers: TimerShares {
+                neighbours: r.timers.neighbours.as_secs_f64(),
+                walls: r.timers.walls.as_secs_f64(),
+                renormalisation: r.timers.renormalisation.as_secs_f64(),
+                pairs: r.timers.pairs.as_secs_f64(),
+            },
+            threads,
+        }
+    }
+}

@@ -1,0 +1,306 @@
+//! Scene description: geometry, material, forces, initial fields, outputs.
+
+use serde::Deserialize;
+use sph_terms::WallSlip;
+
+fn default_h_over_dx() -> f64 {
+    2.0
+}
+fn default_true() -> bool {
+    true
+}
+fn default_band() -> f64 {
+    0.3
+}
+
+/// A simulation scene, as read from `scene.ron`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// Short name, used for the default output folder.
+    pub name: String,
+    /// What the scene is.
+    #[serde(default)]
+    pub description: String,
+    /// 2 or 3.
+    pub dimension: usize,
+    /// The computational box; particles must stay inside it.
+    pub domain: Domain,
+    /// Particle spacing Δx.
+    pub dx: f64,
+    /// Smoothing length over spacing, h/Δx.
+    #[serde(default = "default_h_over_dx")]
+    pub h_over_dx: f64,
+    /// Fluid material.
+    pub fluid: Fluid,
+    /// Body forces.
+    #[serde(default)]
+    pub body_forces: Vec<BodyForce>,
+    /// Fluid regions filled with particles on a lattice of spacing Δx.
+    pub blocks: Vec<Block>,
+    /// Solid walls built from layers of wall particles.
+    #[serde(default)]
+    pub walls: Vec<Wall>,
+    /// Slip condition on walls.
+    #[serde(default)]
+    pub wall_slip: WallSlip,
+    /// End time.
+    pub t_end: f64,
+    /// Interval between rows of `series.csv` and `/diagnostics` messages.
+    pub output_interval: f64,
+    /// Interval between particle snapshots on `/particles` (default: `output_interval`).
+    #[serde(default)]
+    pub snapshot_interval: Option<f64>,
+    /// Probes written as columns of `series.csv`.
+    #[serde(default)]
+    pub probes: Vec<Probe>,
+    /// Instability detection.
+    #[serde(default)]
+    pub stability: Stability,
+}
+
+/// Axis-aligned domain.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Domain {
+    /// Lower corner.
+    pub min: Vec<f64>,
+    /// Upper corner.
+    pub max: Vec<f64>,
+    /// Periodic axes (default: none).
+    #[serde(default)]
+    pub periodic: Vec<bool>,
+}
+
+/// Fluid material.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Fluid {
+    /// Reference density ρ0.
+    pub rho0: f64,
+    /// Reference sound speed c0, given directly or from a Mach number.
+    pub sound_speed: SoundSpeed,
+    /// Kinematic viscosity ν (0: inviscid; > 0 switches the laminar viscous term on).
+    #[serde(default)]
+    pub viscosity: f64,
+    /// Equation of state.
+    #[serde(default)]
+    pub eos: EosSpec,
+    /// Background pressure p_b added by the equation of state.
+    #[serde(default)]
+    pub background_pressure: f64,
+}
+
+/// c0 directly or as U/Ma.
+#[derive(Clone, Debug, Deserialize)]
+pub enum SoundSpeed {
+    /// c0 in m/s.
+    Value(f64),
+    /// c0 = velocity / mach.
+    Mach {
+        /// Mach number Ma = U/c0.
+        mach: f64,
+        /// Reference velocity U.
+        velocity: f64,
+    },
+}
+
+impl SoundSpeed {
+    /// c0.
+    pub fn c0(&self) -> f64 {
+        match self {
+            SoundSpeed::Value(c) => *c,
+            SoundSpeed::Mach { mach, velocity } => velocity / mach,
+        }
+    }
+}
+
+/// Equation of state selection.
+#[derive(Clone, Debug, Default, Deserialize)]
+pub enum EosSpec {
+    /// p = c0²(ρ − ρ0) (the seed).
+    #[default]
+    Linear,
+    /// Tait with exponent γ.
+    Tait {
+        /// Exponent γ (7 for water).
+        gamma: f64,
+    },
+}
+
+/// Body forces.
+#[derive(Clone, Debug, Deserialize)]
+pub enum BodyForce {
+    /// Uniform acceleration.
+    Gravity(Vec<f64>),
+    /// −Ω² (x − centre).
+    Central {
+        /// Centre.
+        centre: Vec<f64>,
+        /// Ω.
+        omega: f64,
+    },
+}
+
+/// A fluid region.
+#[derive(Clone, Debug, Deserialize)]
+pub enum Block {
+    /// Axis-aligned box.
+    Box {
+        /// Lower corner.
+        min: Vec<f64>,
+        /// Upper corner.
+        max: Vec<f64>,
+        /// Initial velocity.
+        #[serde(default)]
+        velocity: Velocity,
+        /// Initial pressure.
+        #[serde(default)]
+        pressure: InitialPressure,
+    },
+    /// Ellipse (2D) or ellipsoid (3D).
+    Ellipse {
+        /// Centre.
+        centre: Vec<f64>,
+        /// Semi-axes.
+        semi_axes: Vec<f64>,
+        /// Initial velocity.
+        #[serde(default)]
+        velocity: Velocity,
+        /// Initial pressure.
+        #[serde(default)]
+        pressure: InitialPressure,
+    },
+}
+
+/// Initial velocity fields.
+#[derive(Clone, Debug, Default, Deserialize)]
+pub enum Velocity {
+    /// At rest.
+    #[default]
+    Zero,
+    /// Uniform.
+    Uniform(Vec<f64>),
+    /// u = G (x − centre), G given by rows.
+    Linear {
+        /// Velocity gradient rows.
+        gradient: Vec<Vec<f64>>,
+        /// Centre.
+        centre: Vec<f64>,
+    },
+    /// u = −U cos 2πx sin 2πy, v = U sin 2πx cos 2πy (unit square, 2D).
+    TaylorGreen {
+        /// Amplitude U.
+        u: f64,
+    },
+}
+
+/// Initial pressure fields.
+#[derive(Clone, Debug, Default, Deserialize)]
+pub enum InitialPressure {
+    /// p = 0 (ρ = ρ0).
+    #[default]
+    Zero,
+    /// Hydrostatic under the scene's gravity, free surface at the top of the block.
+    Hydrostatic,
+    /// p = −ρ0 U² (cos 4πx + cos 4πy)/4.
+    TaylorGreen {
+        /// Amplitude U.
+        u: f64,
+    },
+}
+
+/// Solid walls.
+#[derive(Clone, Debug, Deserialize)]
+pub enum Wall {
+    /// Container whose inner faces are the box [min, max]; wall layers lie outside it.
+    Tank {
+        /// Inner lower corner.
+        min: Vec<f64>,
+        /// Inner upper corner.
+        max: Vec<f64>,
+        /// No lid (default).
+        #[serde(default = "default_true")]
+        open_top: bool,
+    },
+    /// Solid obstacle [min, max], filled with wall particles.
+    Block {
+        /// Lower corner.
+        min: Vec<f64>,
+        /// Upper corner.
+        max: Vec<f64>,
+    },
+}
+
+/// Probes.
+#[derive(Clone, Debug, Deserialize)]
+pub enum Probe {
+    /// Shepard-interpolated fluid pressure at a point.
+    Pressure {
+        /// Column name.
+        name: String,
+        /// Position.
+        at: Vec<f64>,
+    },
+    /// Surge front: the largest coordinate of a fluid particle along an axis.
+    Front {
+        /// Column name.
+        name: String,
+        /// Axis (default 0).
+        #[serde(default)]
+        axis: usize,
+    },
+    /// Water height: the highest fluid particle within Δx of the vertical line at x.
+    WaterHeight {
+        /// Column name.
+        name: String,
+        /// Abscissa.
+        x: f64,
+    },
+    /// Kinetic energy Σ ½ m |u|².
+    KineticEnergy {
+        /// Column name.
+        name: String,
+    },
+    /// Potential energy of the body forces.
+    PotentialEnergy {
+        /// Column name.
+        name: String,
+    },
+    /// Total fluid mass.
+    TotalMass {
+        /// Column name.
+        name: String,
+    },
+}
+
+impl Probe {
+    /// Column name.
+    pub fn name(&self) -> &str {
+        match self {
+            Probe::Pressure { name, .. }
+            | Probe::Front { name, .. }
+            | Probe::WaterHeight { name, .. }
+            | Probe::KineticEnergy { name }
+            | Probe::PotentialEnergy { name }
+            | Probe::TotalMass { name } => name,
+        }
+    }
+}
+
+/// Instability detection.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Stability {
+    /// A fluid density outside ρ0 (1 ± band) stops the run as unstable.
+    #[serde(default = "default_band")]
+    pub density_band: f64,
+}
+
+impl Default for Stability {
+    fn default() -> Self {
+        Stability {
+            density_band: default_band(),
+        }
+    }
+}

@@ -1,0 +1,81 @@
+//! Scheme presets: the numerical model, separate from the scene.
+
+use serde::Deserialize;
+use sph_integrators::IntegratorKind;
+use sph_kernels::KernelKind;
+use sph_terms::PressureForm;
+
+fn default_k_a() -> f64 {
+    0.25
+}
+fn default_k_nu() -> f64 {
+    0.125
+}
+fn default_skin() -> f64 {
+    0.1
+}
+
+/// A scheme preset, as read from `schemes/NAME.ron`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Scheme")]
+pub struct SchemeSpec {
+    /// Preset name.
+    pub name: String,
+    /// One-line description (listed by `sph schemes`).
+    pub description: String,
+    /// Smoothing kernel.
+    #[serde(default)]
+    pub kernel: KernelKind,
+    /// Time integrator.
+    #[serde(default)]
+    pub integrator: IntegratorKind,
+    /// Form of the pressure gradient.
+    #[serde(default)]
+    pub pressure_gradient: PressureForm,
+    /// Monaghan–Gingold artificial viscosity (off when absent).
+    #[serde(default)]
+    pub artificial_viscosity: Option<ArtificialViscositySpec>,
+    /// Time-step control.
+    #[serde(default)]
+    pub time_step: TimeStepSpec,
+    /// Neighbour-list skin as a fraction of the kernel support.
+    #[serde(default = "default_skin")]
+    pub neighbour_skin: f64,
+}
+
+/// Artificial viscosity parameters.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArtificialViscositySpec {
+    /// α.
+    pub alpha: f64,
+}
+
+/// Coefficients of Δt = min(Δt_c, Δt_v, Δt_a, Δt_δ).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeStepSpec {
+    /// K_c of Δt_c = K_c h/c0 (default: per integrator, 1.3 for RK4, 0.25 otherwise).
+    #[serde(default)]
+    pub courant: Option<f64>,
+    /// K_a of Δt_a = K_a min √(h/|a_i|).
+    #[serde(default = "default_k_a")]
+    pub k_a: f64,
+    /// K_ν of Δt_v = K_ν h²/ν for the laminar viscosity.
+    #[serde(default = "default_k_nu")]
+    pub k_nu: f64,
+    /// A fixed time step instead of the adaptive one.
+    #[serde(default)]
+    pub fixed: Option<f64>,
+}
+
+impl Default for TimeStepSpec {
+    fn default() -> Self {
+        TimeStepSpec {
+            courant: None,
+            k_a: default_k_a(),
+            k_nu: default_k_nu(),
+            fixed: None,
+        }
+    }
+}

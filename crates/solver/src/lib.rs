@@ -1,0 +1,401 @@
+//! The solver: turns a scene and a scheme into a [`Simulation`] of composed
+//! terms and runs it.
+//!
+//! Two ways in:
+//! * [`run_scene`]: from RON scene and scheme (what `sph run` does); the
+//!   dimension and kernel are chosen at run time and dispatched once onto a
+//!   monomorphised pair loop.
+//! * [`Simulation::new`] with any tuple of [`sph_core::Term`]s: composing a
+//!   scheme in Rust code (see `examples/`).
+
+pub mod probes;
+pub mod runner;
+pub mod setup;
+pub mod simulation;
+
+pub use probes::{Diagnostics, ProbeSet};
+pub use runner::{run, Observer, Outcome, RunSettings, Snapshot, Status, TimeStep};
+pub use setup::ParticleSet;
+pub use simulation::{SimConfig, Simulation, Timers};
+
+use sph_core::{Dim, Eos, Term, TermInfo, D2, D3};
+use sph_integrators::Integrator;
+use sph_kernels::{CubicSpline, Kernel, KernelKind, QuinticSpline, WendlandC2, WendlandC4};
+use sph_scene::{BodyForce, Scene, SchemeSpec};
+use sph_terms::{
+    AdamiWall, ArtificialViscosity, CentralForce, Continuity, Gravity, MorrisViscosity,
+    PressureGradient,
+};
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+
+/// The term set the scheme presets compose: each slot is on or off per run.
+pub type StandardTerms<D> = (
+    Option<Continuity>,
+    PressureGradient,
+    Option<ArtificialViscosity>,
+    Option<MorrisViscosity>,
+    Option<Gravity<D>>,
+    Option<CentralForce<D>>,
+);
+
+/// Smoothing length of a scene.
+pub fn smoothing_length(scene: &Scene) -> f64 {
+    scene.h_over_dx * scene.dx
+}
+
+/// Builds the preset term set: only what the scene and scheme switch on.
+pub fn standard_terms<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> StandardTerms<D> {
+    let h = smoothing_length(scene);
+    let eos = setup::eos_of(scene);
+    let g = setup::gravity_of::<D>(scene);
+    let central = scene.body_forces.iter().find_map(|b| match b {
+        BodyForce::Central { centre, omega } => Some(CentralForce {
+            centre: D::from_slice(centre),
+            omega: *omega,
+        }),
+        _ => None,
+    });
+    (
+        Some(Continuity),
+        PressureGradient {
+            form: scheme.pressure_gradient,
+        },
+        scheme
+            .artificial_viscosity
+            .as_ref()
+            .filter(|a| a.alpha > 0.0)
+            .map(|a| ArtificialViscosity {
+                alpha: a.alpha,
+                h,
+                eos,
+            }),
+        (scene.fluid.viscosity > 0.0).then_some(MorrisViscosity {
+            nu: scene.fluid.viscosity,
+            h,
+            k_nu: scheme.time_step.k_nu,
+        }),
+        scene
+            .body_forces
+            .iter()
+            .any(|b| matches!(b, BodyForce::Gravity(_)))
+            .then_some(Gravity { g }),
+        central,
+    )
+}
+
+/// Closure, walls and domain of a scene.
+pub fn sim_config<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> SimConfig<D> {
+    let mut min = [0.0; 3];
+    let mut max = [0.0; 3];
+    let mut periodic = [false; 3];
+    for a in 0..D::N {
+        min[a] = scene.domain.min[a];
+        max[a] = scene.domain.max[a];
+        periodic[a] = scene.domain.periodic.get(a).copied().unwrap_or(false);
+    }
+    let eos = setup::eos_of(scene);
+    let central = scene.body_forces.iter().find_map(|b| match b {
+        BodyForce::Central { centre, omega } => Some((D::from_slice(centre), *omega)),
+        _ => None,
+    });
+    SimConfig {
+        min,
+        max,
+        periodic,
+        eos,
+        wall: (!scene.walls.is_empty()).then_some(AdamiWall {
+            slip: scene.wall_slip,
+            eos,
+            gravity: setup::gravity_of::<D>(scene),
+            central,
+        }),
+        skin: scheme.neighbour_skin,
+    }
+}
+
+/// Time-loop settings of a scene and scheme, with the bound of the active terms.
+pub fn run_settings(
+    scene: &Scene,
+    scheme: &SchemeSpec,
+    term_bound: Option<f64>,
+    stop: Arc<AtomicBool>,
+) -> RunSettings {
+    RunSettings {
+        t_end: scene.t_end,
+        output_interval: scene.output_interval,
+        snapshot_interval: scene.snapshot_interval.unwrap_or(scene.output_interval),
+        time_step: TimeStep {
+            courant: scheme
+                .time_step
+                .courant
+                .unwrap_or(scheme.integrator.default_courant()),
+            k_a: scheme.time_step.k_a,
+            fixed: scheme.time_step.fixed,
+        },
+        term_bound,
+        h: smoothing_length(scene),
+        c0: scene.fluid.sound_speed.c0(),
+        rho0: scene.fluid.rho0,
+        density_band: scene.stability.density_band,
+        stop,
+    }
+}
+
+/// The resolved composition of a run: every active term with its parameters.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct ResolvedScheme {
+    /// Preset name.
+    pub name: String,
+    /// Kernel name.
+    pub kernel: String,
+    /// h/Δx.
+    pub h_over_dx: f64,
+    /// h.
+    pub h: f64,
+    /// Integrator name.
+    pub integrator: String,
+    /// Right-hand-side evaluations per step.
+    pub evaluations_per_step: usize,
+    /// Equation of state.
+    pub eos: Eos,
+    /// Active terms in evaluation order.
+    pub terms: Vec<TermInfo>,
+    /// Wall boundary (absent without walls).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub walls: Option<TermInfo>,
+    /// Time-step coefficients.
+    pub time_step: TimeStep,
+}
+
+/// Everything a finished (or stopped) run reports.
+#[derive(Clone, Debug)]
+pub struct RunReport {
+    /// How it ended.
+    pub outcome: Outcome,
+    /// The composition.
+    pub scheme: ResolvedScheme,
+    /// Particle counts (all, fluid).
+    pub particles: (usize, usize),
+    /// Right-hand-side evaluations.
+    pub evaluations: usize,
+    /// Phase timers.
+    pub timers: Timers,
+    /// Neighbour-list builds.
+    pub neighbour_builds: usize,
+}
+
+/// Runs a validated scene with a scheme, dispatching on dimension and kernel.
+pub fn run_scene<O>(
+    scene: &Scene,
+    scheme: &SchemeSpec,
+    stop: Arc<AtomicBool>,
+    obs: &mut O,
+) -> Result<RunReport, String>
+where
+    O: Observer<D2> + Observer<D3>,
+{
+    macro_rules! go {
+        ($d:ty) => {
+            match scheme.kernel {
+                KernelKind::WendlandC2 => run_with::<$d, WendlandC2, O>(scene, scheme, stop, obs),
+                KernelKind::WendlandC4 => run_with::<$d, WendlandC4, O>(scene, scheme, stop, obs),
+                KernelKind::CubicSpline => run_with::<$d, CubicSpline, O>(scene, scheme, stop, obs),
+                KernelKind::QuinticSpline => {
+                    run_with::<$d, QuinticSpline, O>(scene, scheme, stop, obs)
+                }
+            }
+        };
+    }
+    match scene.dimension {
+        2 => go!(D2),
+        3 => go!(D3),
+        d => Err(format!("dimension {d} is not supported")),
+    }
+}
+
+/// Builds the preset simulation of a scene for a fixed dimension and kernel.
+pub fn build<D: Dim, K: Kernel>(
+    scene: &Scene,
+    scheme: &SchemeSpec,
+) -> Result<Simulation<D, K, StandardTerms<D>>, String> {
+    let set = setup::particles::<D>(scene, scheme);
+    if set.fluid_count() == 0 {
+        return Err("the scene generates no fluid particle".into());
+    }
+    let kernel = K::new(smoothing_length(scene), D::N);
+    Simulation::new(
+        set,
+        kernel,
+        standard_terms::<D>(scene, scheme),
+        sim_config::<D>(scene, scheme),
+    )
+    .map_err(|e| format!("domain: {e}"))
+}
+
+/// Describes the composition of a simulation.
+pub fn resolve<D: Dim, K: Kernel, T: Term<D>>(
+    scene: &Scene,
+    scheme: &SchemeSpec,
+    sim: &Simulation<D, K, T>,
+    ts: TimeStep,
+) -> ResolvedScheme {
+    ResolvedScheme {
+        name: scheme.name.clone(),
+        kernel: K::NAME.to_string(),
+        h_over_dx: scene.h_over_dx,
+        h: smoothing_length(scene),
+        integrator: scheme.integrator.name().to_string(),
+        evaluations_per_step: scheme.integrator.evaluations_per_step(),
+        eos: sim.config.eos,
+        terms: sim.terms.info(),
+        walls: sim.config.wall.map(|w| {
+            TermInfo::new("adami-wall").text(
+                "slip",
+                match w.slip {
+                    sph_terms::WallSlip::NoSlip => "no-slip",
+                    sph_terms::WallSlip::FreeSlip => "free-slip",
+                },
+            )
+        }),
+        time_step: ts,
+    }
+}
+
+fn run_with<D: Dim, K: Kernel, O: Observer<D>>(
+    scene: &Scene,
+    scheme: &SchemeSpec,
+    stop: Arc<AtomicBool>,
+    obs: &mut O,
+) -> Result<RunReport, String> {
+    let mut sim = build::<D, K>(scene, scheme)?;
+    let settings = run_settings(scene, scheme, sim.terms.dt_bound(), stop);
+    let resolved = resolve(scene, scheme, &sim, settings.time_step);
+    let probes = ProbeSet::<D>::from_scene(scene);
+    let mut integrator = Integrator::<D>::new(scheme.integrator);
+    let outcome = run(&mut sim, &mut integrator, &probes, &settings, obs)
+        .map_err(|e| format!("output: {e}"))?;
+    Ok(RunReport {
+        outcome,
+        scheme: resolved,
+        particles: (
+            sim.len(),
+            sim.kind
+                .iter()
+                .filter(|k| **k == sph_core::Kind::Fluid)
+                .count(),
+        ),
+        evaluations: sim.evaluations,
+        timers: sim.timers,
+        neighbour_builds: sim.cells.builds(),
+    })
+}
+
+/// Throughput of a fixed number of steps.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct BenchResult {
+    /// All particles.
+    pub particles: usize,
+    /// Fluid particles.
+    pub fluid_particles: usize,
+    /// Timed steps.
+    pub steps: usize,
+    /// Right-hand-side evaluations in the timed steps.
+    pub rhs_evaluations: usize,
+    /// Seconds of the timed steps.
+    pub seconds: f64,
+    /// particles × steps / seconds.
+    pub particle_steps_per_second: f64,
+    /// Right-hand-side evaluations per second.
+    pub rhs_evaluations_per_second: f64,
+    /// Seconds in neighbour search and reordering.
+    pub neighbours_seconds: f64,
+    /// Seconds in the wall pre-pass.
+    pub walls_seconds: f64,
+    /// Seconds in the renormalisation pre-pass.
+    pub renormalisation_seconds: f64,
+    /// Seconds in the fused pair pass.
+    pub pairs_seconds: f64,
+}
+
+/// Times `steps` steps of a scene (after `warmup` untimed ones), without output.
+pub fn bench_scene(
+    scene: &Scene,
+    scheme: &SchemeSpec,
+    warmup: usize,
+    steps: usize,
+) -> Result<BenchResult, String> {
+    macro_rules! go {
+        ($d:ty) => {
+            match scheme.kernel {
+                KernelKind::WendlandC2 => {
+                    bench_with::<$d, WendlandC2>(scene, scheme, warmup, steps)
+                }
+                KernelKind::WendlandC4 => {
+                    bench_with::<$d, WendlandC4>(scene, scheme, warmup, steps)
+                }
+                KernelKind::CubicSpline => {
+                    bench_with::<$d, CubicSpline>(scene, scheme, warmup, steps)
+                }
+                KernelKind::QuinticSpline => {
+                    bench_with::<$d, QuinticSpline>(scene, scheme, warmup, steps)
+                }
+            }
+        };
+    }
+    match scene.dimension {
+        2 => go!(D2),
+        3 => go!(D3),
+        d => Err(format!("dimension {d} is not supported")),
+    }
+}
+
+fn bench_with<D: Dim, K: Kernel>(
+    scene: &Scene,
+    scheme: &SchemeSpec,
+    warmup: usize,
+    steps: usize,
+) -> Result<BenchResult, String> {
+    use sph_core::System;
+    let mut sim = build::<D, K>(scene, scheme)?;
+    let settings = run_settings(
+        scene,
+        scheme,
+        sim.terms.dt_bound(),
+        Arc::new(AtomicBool::new(false)),
+    );
+    let mut integrator = Integrator::<D>::new(scheme.integrator);
+    sim.evaluate(sph_core::EvalMode::Combined);
+    let mut advance = |sim: &mut Simulation<D, K, StandardTerms<D>>, n: usize| {
+        for _ in 0..n {
+            sim.begin_step();
+            let dt = runner::time_step(sim, &settings);
+            integrator.step(sim, dt);
+        }
+    };
+    advance(&mut sim, warmup);
+    sim.timers = Timers::default();
+    let e0 = sim.evaluations;
+    let t0 = std::time::Instant::now();
+    advance(&mut sim, steps);
+    let seconds = t0.elapsed().as_secs_f64();
+    let evals = sim.evaluations - e0;
+    let n = sim.len();
+    Ok(BenchResult {
+        particles: n,
+        fluid_particles: sim
+            .kind
+            .iter()
+            .filter(|k| **k == sph_core::Kind::Fluid)
+            .count(),
+        steps,
+        rhs_evaluations: evals,
+        seconds,
+        particle_steps_per_second: n as f64 * steps as f64 / seconds,
+        rhs_evaluations_per_second: evals as f64 / seconds,
+        neighbours_seconds: sim.timers.neighbours.as_secs_f64(),
+        walls_seconds: sim.timers.walls.as_secs_f64(),
+        renormalisation_seconds: sim.timers.renormalisation.as_secs_f64(),
+        pairs_seconds: sim.timers.pairs.as_secs_f64(),
+    })
+}

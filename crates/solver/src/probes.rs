@@ -1,0 +1,167 @@
+//! Probes and global diagnostics: energies, mass, point pressures, surge front,
+//! water heights.
+
+use crate::simulation::Simulation;
+use sph_core::{Dim, Kind, System, Term, Vector};
+use sph_kernels::Kernel;
+use sph_scene::{BodyForce, Probe, Scene};
+
+/// One probe, resolved for dimension `D`.
+#[derive(Clone, Debug)]
+pub enum ProbeKind<D: Dim> {
+    /// Shepard-interpolated fluid pressure at a point.
+    Pressure(D::V),
+    /// Largest fluid coordinate along an axis.
+    Front(usize),
+    /// Highest fluid particle within Δx of the vertical line at x.
+    WaterHeight(f64),
+    /// Kinetic energy.
+    Kinetic,
+    /// Potential energy.
+    Potential,
+    /// Fluid mass.
+    Mass,
+}
+
+/// The probes of a scene plus what the energies need.
+#[derive(Clone, Debug)]
+pub struct ProbeSet<D: Dim> {
+    /// Named probes, in column order.
+    pub probes: Vec<(String, ProbeKind<D>)>,
+    /// Uniform gravity.
+    pub gravity: D::V,
+    /// Central forces (centre, Ω).
+    pub central: Vec<(D::V, f64)>,
+    /// Particle spacing.
+    pub dx: f64,
+}
+
+impl<D: Dim> ProbeSet<D> {
+    /// Probes of a scene.
+    pub fn from_scene(scene: &Scene) -> Self {
+        let probes = scene
+            .probes
+            .iter()
+            .map(|p| {
+                let k = match p {
+                    Probe::Pressure { at, .. } => ProbeKind::Pressure(D::from_slice(at)),
+                    Probe::Front { axis, .. } => ProbeKind::Front(*axis),
+                    Probe::WaterHeight { x, .. } => ProbeKind::WaterHeight(*x),
+                    Probe::KineticEnergy { .. } => ProbeKind::Kinetic,
+                    Probe::PotentialEnergy { .. } => ProbeKind::Potential,
+                    Probe::TotalMass { .. } => ProbeKind::Mass,
+                };
+                (p.name().to_string(), k)
+            })
+            .collect();
+        let central = scene
+            .body_forces
+            .iter()
+            .filter_map(|b| match b {
+                BodyForce::Central { centre, omega } => Some((D::from_slice(centre), *omega)),
+                _ => None,
+            })
+            .collect();
+        ProbeSet {
+            probes,
+            gravity: crate::setup::gravity_of::<D>(scene),
+            central,
+            dx: scene.dx,
+        }
+    }
+}
+
+/// A row of `series.csv` / a `/diagnostics` message.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Diagnostics {
+    /// Simulated time.
+    pub time: f64,
+    /// Latest time step.
+    pub dt: f64,
+    /// Σ ½ m |u|² over fluid.
+    pub kinetic_energy: f64,
+    /// Potential energy of the body forces over fluid.
+    pub potential_energy: f64,
+    /// Fluid mass.
+    pub mass: f64,
+    /// Probe values by name.
+    pub probes: Vec<(String, f64)>,
+}
+
+fn energies<D: Dim, K: Kernel, T: Term<D>>(
+    sim: &Simulation<D, K, T>,
+    ps: &ProbeSet<D>,
+) -> (f64, f64, f64) {
+    let s = &sim.state;
+    let (mut ke, mut pe, mut m) = (0.0, 0.0, 0.0);
+    for i in 0..s.len() {
+        if sim.kind[i] != Kind::Fluid {
+            continue;
+        }
+        let mi = s.m[i];
+        ke += 0.5 * mi * s.u[i].norm2();
+        pe -= mi * ps.gravity.dot(s.x[i]);
+        for (c, om) in &ps.central {
+            pe += 0.5 * mi * om * om * (s.x[i] - *c).norm2();
+        }
+        m += mi;
+    }
+    (ke, pe, m)
+}
+
+/// Evaluates every probe and the global quantities.
+pub fn diagnostics<D: Dim, K: Kernel, T: Term<D>>(
+    sim: &Simulation<D, K, T>,
+    ps: &ProbeSet<D>,
+    dt: f64,
+) -> Diagnostics {
+    let (ke, pe, mass) = energies(sim, ps);
+    let s = &sim.state;
+    let fluid = |i: usize| sim.kind[i] == Kind::Fluid;
+    let probes = ps
+        .probes
+        .iter()
+        .map(|(name, k)| {
+            let v = match k {
+                ProbeKind::Pressure(at) => {
+                    let (mut num, mut den) = (0.0, 0.0);
+                    sim.cells.for_each_near(&s.x, *at, |j, _r, r2| {
+                        if fluid(j) {
+                            let w = sim.kernel.w(r2.sqrt()) * s.m[j] / s.rho[j];
+                            num += s.p[j] * w;
+                            den += w;
+                        }
+                    });
+                    if den > 0.0 {
+                        num / den
+                    } else {
+                        0.0
+                    }
+                }
+                ProbeKind::Front(axis) => (0..s.len())
+                    .filter(|&i| fluid(i))
+                    .map(|i| s.x[i].get(*axis))
+                    .fold(f64::NEG_INFINITY, f64::max),
+                ProbeKind::WaterHeight(x0) => {
+                    let up = D::N - 1;
+                    (0..s.len())
+                        .filter(|&i| fluid(i) && (s.x[i].get(0) - x0).abs() <= ps.dx)
+                        .map(|i| s.x[i].get(up) + 0.5 * ps.dx)
+                        .fold(0.0, f64::max)
+                }
+                ProbeKind::Kinetic => ke,
+                ProbeKind::Potential => pe,
+                ProbeKind::Mass => mass,
+            };
+            (name.clone(), v)
+        })
+        .collect();
+    Diagnostics {
+        time: sim.time(),
+        dt,
+        kinetic_energy: ke,
+        potential_energy: pe,
+        mass,
+        probes,
+    }
+}

@@ -1,0 +1,254 @@
+//! The time loop: adaptive time step, output schedule, instability detection and
+//! clean stops on interruption.
+
+use crate::probes::{diagnostics, Diagnostics, ProbeSet};
+use crate::simulation::Simulation;
+use rayon::prelude::*;
+use sph_core::{Dim, Kind, State, System, Term, Vector};
+use sph_integrators::Integrator;
+use sph_kernels::Kernel;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Instant;
+
+/// Coefficients of the adaptive time step Δt = min(Δt_c, Δt_a, term bounds).
+#[derive(Copy, Clone, Debug, serde::Serialize)]
+pub struct TimeStep {
+    /// K_c of Δt_c = K_c h/c0.
+    pub courant: f64,
+    /// K_a of Δt_a = K_a min √(h/|a_i|).
+    pub k_a: f64,
+    /// A fixed step (overrides the adaptive one).
+    pub fixed: Option<f64>,
+}
+
+/// How a run ended.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Status {
+    /// Reached the end time.
+    Ok,
+    /// Stopped on a NaN, an out-of-band density or an escaped particle.
+    Unstable,
+    /// Stopped by the user (Ctrl-C).
+    Interrupted,
+}
+
+/// What the time loop reports to its outputs.
+pub trait Observer<D: Dim> {
+    /// A row of global diagnostics (every output interval).
+    fn diagnostics(&mut self, d: &Diagnostics) -> std::io::Result<()>;
+    /// A particle snapshot (every snapshot interval, and the last good state on failure).
+    fn snapshot(&mut self, t: f64, s: &Snapshot<'_, D>) -> std::io::Result<()>;
+    /// Progress: current time (called every few steps).
+    fn progress(&mut self, _t: f64, _steps: usize) {}
+}
+
+/// Read-only view of the particles for output.
+pub struct Snapshot<'a, D: Dim> {
+    /// Fields.
+    pub state: &'a State<D>,
+    /// Kinds.
+    pub kind: &'a [Kind],
+    /// Original indices.
+    pub id: &'a [u32],
+    /// Smallest eigenvalue of the renormalisation matrix, when computed.
+    pub lambda: &'a [f64],
+}
+
+/// Settings of the time loop.
+#[derive(Clone, Debug)]
+pub struct RunSettings {
+    /// End time.
+    pub t_end: f64,
+    /// Interval of diagnostics rows.
+    pub output_interval: f64,
+    /// Interval of particle snapshots.
+    pub snapshot_interval: f64,
+    /// Time-step control.
+    pub time_step: TimeStep,
+    /// Smallest bound imposed by the terms (viscous, diffusive), if any.
+    pub term_bound: Option<f64>,
+    /// Smoothing length.
+    pub h: f64,
+    /// Reference sound speed.
+    pub c0: f64,
+    /// Reference density ρ0 and allowed band.
+    pub rho0: f64,
+    /// Fractional density band.
+    pub density_band: f64,
+    /// Set from another thread to stop the run cleanly.
+    pub stop: Arc<AtomicBool>,
+}
+
+/// The result of a run.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Outcome {
+    /// How it ended.
+    pub status: Status,
+    /// Why, when not ok.
+    pub reason: Option<String>,
+    /// Steps taken.
+    pub steps: usize,
+    /// Simulated time reached.
+    pub t: f64,
+    /// Wall-clock seconds of the time loop.
+    pub wall_seconds: f64,
+    /// Mass at the start and at the end.
+    pub mass: (f64, f64),
+    /// Smallest and largest step used.
+    pub dt_range: (f64, f64),
+}
+
+/// First fluid particle with a non-finite field, an out-of-band density or a
+/// position outside the domain: (index, description).
+fn first_bad<D: Dim, K: Kernel, T: Term<D>>(
+    sim: &Simulation<D, K, T>,
+    rho0: f64,
+    band: f64,
+) -> Option<(usize, String)> {
+    let s = &sim.state;
+    let g = &sim.cells.grid;
+    (0..s.len())
+        .into_par_iter()
+        .with_min_len(4096)
+        .filter(|&i| sim.kind[i] == Kind::Fluid)
+        .find_map_first(|i| {
+            let what = if !s.x[i].is_finite_vec() {
+                "position is not finite".to_string()
+            } else if !s.u[i].is_finite_vec() {
+                "velocity is not finite".to_string()
+            } else if !s.rho[i].is_finite() || !s.p[i].is_finite() {
+                format!("density {} / pressure {} not finite", s.rho[i], s.p[i])
+            } else if (s.rho[i] / rho0 - 1.0).abs() > band {
+                format!(
+                    "density {:.6} outside ρ0(1 ± {band}) = [{:.3}, {:.3}]",
+                    s.rho[i],
+                    rho0 * (1.0 - band),
+                    rho0 * (1.0 + band)
+                )
+            } else if !g.contains(s.x[i], D::N) {
+                format!("particle left the domain at {:?}", D::to_xyz(s.x[i]))
+            } else {
+                return None;
+            };
+            Some((i, what))
+        })
+}
+
+/// Runs `sim` from its current time to `settings.t_end`.
+pub fn run<D: Dim, K: Kernel, T: Term<D>, O: Observer<D>>(
+    sim: &mut Simulation<D, K, T>,
+    integrator: &mut Integrator<D>,
+    probes: &ProbeSet<D>,
+    settings: &RunSettings,
+    obs: &mut O,
+) -> std::io::Result<Outcome> {
+    let start = Instant::now();
+    let mass0 = total_mass(sim);
+    let mut steps = 0usize;
+    let mut dt_range = (f64::INFINITY, 0.0f64);
+    let mut next_out = sim.time();
+    let mut next_snap = sim.time();
+    let mut last_dt = 0.0;
+    let eps = 1e-12 * settings.t_end;
+    if !sim.rates_valid() {
+        sim.evaluate(sph_core::EvalMode::Combined);
+    }
+    let mut status = Status::Ok;
+    let mut reason = None;
+    loop {
+        let t = sim.time();
+        if t >= next_out - eps {
+            obs.diagnostics(&diagnostics(sim, probes, last_dt))?;
+            next_out += settings.output_interval;
+        }
+        if t >= next_snap - eps {
+            obs.snapshot(t, &snapshot(sim))?;
+            next_snap += settings.snapshot_interval;
+        }
+        if t >= settings.t_end - eps {
+            break;
+        }
+        if settings.stop.load(Ordering::Relaxed) {
+            status = Status::Interrupted;
+            reason = Some(format!("interrupted at t = {t:.6}"));
+            obs.diagnostics(&diagnostics(sim, probes, last_dt))?;
+            obs.snapshot(t, &snapshot(sim))?;
+            break;
+        }
+        sim.begin_step();
+        let mut dt = time_step(sim, settings);
+        // Land exactly on output times and the end time.
+        let target = next_out.min(next_snap).min(settings.t_end);
+        if t + dt > target - eps {
+            dt = (target - t).max(eps);
+        } else if t + 2.0 * dt > target {
+            dt = 0.5 * (target - t);
+        }
+        integrator.step(sim, dt);
+        steps += 1;
+        last_dt = dt;
+        dt_range = (dt_range.0.min(dt), dt_range.1.max(dt));
+        if let Some((i, what)) = first_bad(sim, settings.rho0, settings.density_band) {
+            status = Status::Unstable;
+            reason = Some(format!(
+                "t = {:.6}: particle {} (fluid): {what}",
+                sim.time(),
+                sim.id[i]
+            ));
+            // The integrator's start-of-step state is the last good one.
+            std::mem::swap(&mut sim.state, integrator.start_state_mut());
+            sim.set_time(t);
+            obs.snapshot(t, &snapshot(sim))?;
+            break;
+        }
+        if steps.is_multiple_of(16) {
+            obs.progress(sim.time(), steps);
+        }
+    }
+    Ok(Outcome {
+        status,
+        reason,
+        steps,
+        t: sim.time(),
+        wall_seconds: start.elapsed().as_secs_f64(),
+        mass: (mass0, total_mass(sim)),
+        dt_range: if steps == 0 { (0.0, 0.0) } else { dt_range },
+    })
+}
+
+/// Δt = min(K_c h/c0, K_a min √(h/|a|), term bounds), or the fixed step.
+pub fn time_step<D: Dim, K: Kernel, T: Term<D>>(sim: &Simulation<D, K, T>, s: &RunSettings) -> f64 {
+    if let Some(f) = s.time_step.fixed {
+        return f;
+    }
+    let mut dt = s.time_step.courant * s.h / s.c0;
+    let a = sim.max_acceleration();
+    if a > 0.0 {
+        dt = dt.min(s.time_step.k_a * (s.h / a).sqrt());
+    }
+    if let Some(b) = s.term_bound {
+        dt = dt.min(b);
+    }
+    dt
+}
+
+fn total_mass<D: Dim, K: Kernel, T: Term<D>>(sim: &Simulation<D, K, T>) -> f64 {
+    sim.state
+        .m
+        .iter()
+        .zip(&sim.kind)
+        .filter(|(_, k)| **k == Kind::Fluid)
+        .map(|(m, _)| *m)
+        .sum()
+}
+
+fn snapshot<D: Dim, K: Kernel, T: Term<D>>(sim: &Simulation<D, K, T>) -> Snapshot<'_, D> {
+    Snapshot {
+        state: &sim.state,
+        kind: &sim.kind,
+        id: &sim.id,
+        lambda: &sim.aux.lambda,
+    }
+}

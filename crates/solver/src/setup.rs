@@ -1,0 +1,245 @@
+//! Particle generation from a scene: lattice-filled fluid blocks, wall layers,
+//! initial velocity and pressure fields.
+
+use sph_core::{Dim, Eos, EquationOfState, Kind, LinearEos, State, TaitEos, Vector};
+use sph_scene::{Block, BodyForce, EosSpec, InitialPressure, Scene, SchemeSpec, Velocity, Wall};
+use std::f64::consts::PI;
+
+/// Generated particles with their kinds.
+#[derive(Clone, Debug, Default)]
+pub struct ParticleSet<D: Dim> {
+    /// Integrated fields.
+    pub state: State<D>,
+    /// Fluid or wall.
+    pub kind: Vec<Kind>,
+}
+
+impl<D: Dim> ParticleSet<D> {
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.state.len()
+    }
+    /// True when empty.
+    pub fn is_empty(&self) -> bool {
+        self.state.is_empty()
+    }
+    /// Number of fluid particles.
+    pub fn fluid_count(&self) -> usize {
+        self.kind.iter().filter(|k| **k == Kind::Fluid).count()
+    }
+    /// Appends a particle.
+    pub fn push(&mut self, kind: Kind, x: D::V, u: D::V, rho: f64, p: f64, m: f64) {
+        self.state.push(x, u, rho, p, m);
+        self.kind.push(kind);
+    }
+}
+
+/// The equation of state of a scene.
+pub fn eos_of(scene: &Scene) -> Eos {
+    let rho0 = scene.fluid.rho0;
+    let c0 = scene.fluid.sound_speed.c0();
+    let background = scene.fluid.background_pressure;
+    match scene.fluid.eos {
+        EosSpec::Linear => Eos::Linear(LinearEos {
+            rho0,
+            c0,
+            background,
+        }),
+        EosSpec::Tait { gamma } => Eos::Tait(TaitEos {
+            rho0,
+            c0,
+            gamma,
+            background,
+        }),
+    }
+}
+
+/// The uniform gravity of a scene (zero when absent).
+pub fn gravity_of<D: Dim>(scene: &Scene) -> D::V {
+    let mut g = D::V::ZERO;
+    for b in &scene.body_forces {
+        if let BodyForce::Gravity(v) = b {
+            g += D::from_slice(v);
+        }
+    }
+    g
+}
+
+/// Lattice indices along one axis covering [lo, hi] with points at lo + (k + ½) dx.
+fn axis_range(lo: f64, hi: f64, dx: f64) -> std::ops::Range<i64> {
+    0..((hi - lo) / dx + 1e-9).floor().max(0.0) as i64
+}
+
+/// Calls `f` for every point of the lattice lo + (k + ½)dx inside the box [lo, hi].
+fn lattice<D: Dim>(lo: &[f64], hi: &[f64], dx: f64, mut f: impl FnMut(D::V)) {
+    let r: Vec<_> = (0..3)
+        .map(|a| {
+            if a < D::N {
+                axis_range(lo[a], hi[a], dx)
+            } else {
+                0..1
+            }
+        })
+        .collect();
+    for k in r[2].clone() {
+        for j in r[1].clone() {
+            for i in r[0].clone() {
+                let idx = [i, j, k];
+                let mut x = D::V::ZERO;
+                for a in 0..D::N {
+                    x.set(a, lo[a] + (idx[a] as f64 + 0.5) * dx);
+                }
+                f(x);
+            }
+        }
+    }
+}
+
+fn velocity_at<D: Dim>(v: &Velocity, x: D::V) -> D::V {
+    match v {
+        Velocity::Zero => D::V::ZERO,
+        Velocity::Uniform(u) => D::from_slice(u),
+        Velocity::Linear { gradient, centre } => {
+            let c = D::from_slice(centre);
+            let mut u = D::V::ZERO;
+            for (r, row) in gradient.iter().enumerate().take(D::N) {
+                u.set(r, D::from_slice(row).dot(x - c));
+            }
+            u
+        }
+        Velocity::TaylorGreen { u } => {
+            let (px, py) = (2.0 * PI * x.get(0), 2.0 * PI * x.get(1));
+            let mut v = D::V::ZERO;
+            v.set(0, -u * px.cos() * py.sin());
+            v.set(1, u * px.sin() * py.cos());
+            v
+        }
+    }
+}
+
+fn pressure_at<D: Dim>(p: &InitialPressure, x: D::V, top: D::V, g: D::V, rho0: f64) -> f64 {
+    match p {
+        InitialPressure::Zero => 0.0,
+        InitialPressure::Hydrostatic => (rho0 * g.dot(x - top)).max(0.0),
+        InitialPressure::TaylorGreen { u } => {
+            let (px, py) = (4.0 * PI * x.get(0), 4.0 * PI * x.get(1));
+            -rho0 * u * u * (px.cos() + py.cos()) / 4.0
+        }
+    }
+}
+
+/// Generates every particle of a scene (validated first).
+pub fn particles<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> ParticleSet<D> {
+    let dx = scene.dx;
+    let vol = dx.powi(D::N as i32);
+    let eos = eos_of(scene);
+    let g = gravity_of::<D>(scene);
+    let rho0 = scene.fluid.rho0;
+    let mut set = ParticleSet::<D>::default();
+    let in_box =
+        |x: D::V, lo: &[f64], hi: &[f64]| (0..D::N).all(|a| x.get(a) >= lo[a] && x.get(a) <= hi[a]);
+    let in_obstacle = |x: D::V| {
+        scene.walls.iter().any(|w| match w {
+            Wall::Block { min, max } => in_box(x, min, max),
+            _ => false,
+        })
+    };
+    for b in &scene.blocks {
+        let mut add = |x: D::V, vel: &Velocity, pres: &InitialPressure, top: D::V| {
+            if in_obstacle(x) {
+                return;
+            }
+            let p = pressure_at::<D>(pres, x, top, g, rho0);
+            let rho = eos.density(p + eos.pressure(rho0));
+            set.push(
+                Kind::Fluid,
+                x,
+                velocity_at::<D>(vel, x),
+                rho,
+                eos.pressure(rho),
+                rho * vol,
+            );
+        };
+        match b {
+            Block::Box {
+                min,
+                max,
+                velocity,
+                pressure,
+            } => {
+                // Free surface for hydrostatic pressure: the face of the box against gravity.
+                let mut top = D::V::ZERO;
+                for a in 0..D::N {
+                    top.set(a, if g.get(a) < 0.0 { max[a] } else { min[a] });
+                }
+                lattice::<D>(min, max, dx, |x| add(x, velocity, pressure, top));
+            }
+            Block::Ellipse {
+                centre,
+                semi_axes,
+                velocity,
+                pressure,
+            } => {
+                let c = D::from_slice(centre);
+                let lo: Vec<f64> = (0..D::N)
+                    .map(|a| centre[a] - semi_axes[a] - 0.5 * dx)
+                    .collect();
+                let hi: Vec<f64> = (0..D::N)
+                    .map(|a| centre[a] + semi_axes[a] + 0.5 * dx)
+                    .collect();
+                let mut top = c;
+                for a in 0..D::N {
+                    if g.get(a) < 0.0 {
+                        top.set(a, centre[a] + semi_axes[a]);
+                    }
+                }
+                lattice::<D>(&lo, &hi, dx, |x| {
+                    let r: f64 = (0..D::N)
+                        .map(|a| ((x.get(a) - c.get(a)) / semi_axes[a]).powi(2))
+                        .sum();
+                    if r <= 1.0 {
+                        add(x, velocity, pressure, top);
+                    }
+                });
+            }
+        }
+    }
+    let layers = sph_scene::wall_layers(scene, scheme) as f64 * dx;
+    let up = D::N - 1;
+    for w in &scene.walls {
+        match w {
+            Wall::Tank { min, max, open_top } => {
+                let lo: Vec<f64> = min.iter().map(|v| v - layers).collect();
+                let mut hi: Vec<f64> = max.iter().map(|v| v + layers).collect();
+                if *open_top {
+                    hi[up] = max[up];
+                }
+                lattice::<D>(&lo, &hi, dx, |x| {
+                    if !in_box(x, min, max) {
+                        set.push(
+                            Kind::Wall,
+                            x,
+                            D::V::ZERO,
+                            rho0,
+                            eos.pressure(rho0),
+                            rho0 * vol,
+                        );
+                    }
+                });
+            }
+            Wall::Block { min, max } => {
+                lattice::<D>(min, max, dx, |x| {
+                    set.push(
+                        Kind::Wall,
+                        x,
+                        D::V::ZERO,
+                        rho0,
+                        eos.pressure(rho0),
+                        rho0 * vol,
+                    );
+                });
+            }
+        }
+    }
+    set
+}

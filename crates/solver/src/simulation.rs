@@ -1,0 +1,355 @@
+//! The particle system: state, neighbour list, pre-passes and the fused pair pass.
+
+use crate::setup::ParticleSet;
+use rayon::prelude::*;
+use sph_core::{
+    permute_vec, Aux, Dim, Eos, EquationOfState, EvalMode, Evolved, Fields, Kind, Needs, Parts,
+    RatePair, RhsPass, State, System, Term, Vector,
+};
+use sph_kernels::Kernel;
+use sph_neighbours::{BuildError, CellList, Grid};
+use sph_terms::{AdamiWall, Renormalisation, RenormalisationOut, WallState};
+use std::time::{Duration, Instant};
+
+/// Geometry and closure settings of a simulation.
+#[derive(Clone, Debug)]
+pub struct SimConfig<D: Dim> {
+    /// Domain lower corner (3 entries, unused ones ignored).
+    pub min: [f64; 3],
+    /// Domain upper corner.
+    pub max: [f64; 3],
+    /// Periodic axes.
+    pub periodic: [bool; 3],
+    /// Equation of state (pressure closure when pressure is not evolved).
+    pub eos: Eos,
+    /// Wall extrapolation; `None` when the scene has no walls.
+    pub wall: Option<AdamiWall<D>>,
+    /// Neighbour-list skin as a fraction of the kernel support.
+    pub skin: f64,
+}
+
+/// Time spent per phase of the right-hand side.
+#[derive(Copy, Clone, Debug, Default)]
+pub struct Timers {
+    /// Neighbour-list builds and particle reordering.
+    pub neighbours: Duration,
+    /// Wall extrapolation pre-pass.
+    pub walls: Duration,
+    /// Renormalisation pre-pass.
+    pub renormalisation: Duration,
+    /// Fused pair pass.
+    pub pairs: Duration,
+}
+
+/// A weakly-compressible SPH system with the term set `T`, kernel `K`, in dimension `D`.
+pub struct Simulation<D: Dim, K: Kernel, T: Term<D>> {
+    /// Integrated fields.
+    pub state: State<D>,
+    /// Kind of each particle.
+    pub kind: Vec<Kind>,
+    /// Original index of each particle (particles are reordered by cell).
+    pub id: Vec<u32>,
+    /// Pre-pass results.
+    pub aux: Aux<D>,
+    /// The composed terms.
+    pub terms: T,
+    /// The kernel.
+    pub kernel: K,
+    /// Closure and walls.
+    pub config: SimConfig<D>,
+    /// The neighbour list.
+    pub cells: CellList<D>,
+    /// Right-hand-side evaluations so far.
+    pub evaluations: usize,
+    /// Phase timers.
+    pub timers: Timers,
+    advance: Vec<bool>,
+    u_visc: Vec<D::V>,
+    rates: Vec<RatePair<D>>,
+    rates_valid: bool,
+    wall_out: Vec<WallState<D>>,
+    renorm_out: Vec<RenormalisationOut<D>>,
+    needs: Needs,
+    evolved: Evolved,
+    t: f64,
+    scratch: State<D>,
+    scratch_kind: Vec<Kind>,
+    scratch_u32: Vec<u32>,
+    scratch_bool: Vec<bool>,
+    scratch_rates: Vec<RatePair<D>>,
+}
+
+impl<D: Dim, K: Kernel, T: Term<D>> Simulation<D, K, T> {
+    /// Assembles a simulation from particles, a kernel and terms.
+    pub fn new(
+        set: ParticleSet<D>,
+        kernel: K,
+        terms: T,
+        config: SimConfig<D>,
+    ) -> Result<Self, BuildError> {
+        let radius = kernel.radius();
+        let skin = config.skin * radius;
+        let grid = Grid::new(D::N, config.min, config.max, config.periodic, radius + skin)?;
+        let n = set.len();
+        let needs = terms.needs();
+        let evolved = terms.evolves();
+        let mut aux = Aux::<D>::default();
+        if needs.any(Needs::RENORMALISATION) {
+            aux.l_matrix = vec![Default::default(); n];
+            aux.lambda = vec![1.0; n];
+        }
+        let zeros = |on: bool| if on { vec![D::V::ZERO; n] } else { Vec::new() };
+        aux.grad_rho = zeros(needs.contains(Needs::GRAD_RHO));
+        aux.grad_p = zeros(needs.contains(Needs::GRAD_P));
+        aux.normal = zeros(needs.contains(Needs::FREE_SURFACE));
+        aux.delta_u = zeros(needs.contains(Needs::DELTA_U));
+        if needs.contains(Needs::GRAD_U) {
+            aux.grad_u = vec![Default::default(); n];
+        }
+        if needs.contains(Needs::DIV_U) {
+            aux.div_u = vec![0.0; n];
+        }
+        let advance = set.kind.iter().map(|k| *k == Kind::Fluid).collect();
+        let mut sim = Simulation {
+            u_visc: set.state.u.clone(),
+            state: set.state,
+            kind: set.kind,
+            id: (0..n as u32).collect(),
+            aux,
+            terms,
+            kernel,
+            cells: CellList::new(grid, radius, skin),
+            evaluations: 0,
+            timers: Timers::default(),
+            advance,
+            rates: vec![RatePair::default(); n],
+            rates_valid: false,
+            wall_out: if config.wall.is_some() {
+                vec![WallState::default(); n]
+            } else {
+                Vec::new()
+            },
+            renorm_out: if needs.any(Needs::RENORMALISATION) {
+                vec![Default::default(); n]
+            } else {
+                Vec::new()
+            },
+            config,
+            needs,
+            evolved,
+            t: 0.0,
+            scratch: State::default(),
+            scratch_kind: Vec::new(),
+            scratch_u32: Vec::new(),
+            scratch_bool: Vec::new(),
+            scratch_rates: Vec::new(),
+        };
+        sim.begin_step();
+        sim.state_changed();
+        Ok(sim)
+    }
+
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.state.len()
+    }
+
+    /// True when there are no particles.
+    pub fn is_empty(&self) -> bool {
+        self.state.is_empty()
+    }
+
+    /// Fields this term set integrates.
+    pub fn evolved(&self) -> Evolved {
+        self.evolved
+    }
+
+    /// Rates of the latest evaluation.
+    pub fn rates(&self) -> &[RatePair<D>] {
+        &self.rates
+    }
+
+    /// Called before each step: when the neighbour list is stale, wraps periodic
+    /// positions, rebuilds the list and reorders every per-particle array by cell.
+    pub fn begin_step(&mut self) {
+        if !self.cells.needs_rebuild(&self.state.x) {
+            return;
+        }
+        let t0 = Instant::now();
+        let g = self.cells.grid.clone();
+        self.state.x.par_iter_mut().for_each(|x| g.wrap(x, D::N));
+        self.cells.build(&self.state.x);
+        let order = self.cells.order();
+        self.state.permute(order, &mut self.scratch);
+        permute_vec(&mut self.kind, order, &mut self.scratch_kind);
+        permute_vec(&mut self.id, order, &mut self.scratch_u32);
+        permute_vec(&mut self.advance, order, &mut self.scratch_bool);
+        permute_vec(&mut self.rates, order, &mut self.scratch_rates);
+        self.cells.reordered(&self.state.x);
+        self.timers.neighbours += t0.elapsed();
+    }
+
+    fn fields(&self) -> Fields<'_, D> {
+        Fields {
+            x: &self.state.x,
+            u: &self.state.u,
+            u_visc: &self.u_visc,
+            rho: &self.state.rho,
+            p: &self.state.p,
+            m: &self.state.m,
+            kind: &self.kind,
+            aux: &self.aux,
+            t: self.t,
+        }
+    }
+
+    fn wall_pass(&mut self) {
+        let Some(wall) = self.config.wall else { return };
+        let t0 = Instant::now();
+        let mut out = std::mem::take(&mut self.wall_out);
+        self.cells
+            .run_pass(&self.kernel, &self.fields(), &wall, &mut out);
+        let kind = &self.kind;
+        self.state
+            .p
+            .par_iter_mut()
+            .zip(self.state.rho.par_iter_mut())
+            .zip(self.u_visc.par_iter_mut())
+            .zip(self.state.u.par_iter())
+            .enumerate()
+            .with_min_len(1024)
+            .for_each(|(i, (((p, rho), uv), u))| {
+                if kind[i] == Kind::Wall {
+                    *p = out[i].p;
+                    *rho = out[i].rho;
+                    *uv = out[i].u_ghost;
+                } else {
+                    *uv = *u;
+                }
+            });
+        self.wall_out = out;
+        self.timers.walls += t0.elapsed();
+    }
+
+    fn renormalisation_pass(&mut self) {
+        if !self.needs.any(Needs::RENORMALISATION) {
+            return;
+        }
+        let t0 = Instant::now();
+        let pass = Renormalisation { needs: self.needs };
+        let mut out = std::mem::take(&mut self.renorm_out);
+        self.cells
+            .run_pass(&self.kernel, &self.fields(), &pass, &mut out);
+        let a = &mut self.aux;
+        for (i, o) in out.iter().enumerate() {
+            a.l_matrix[i] = o.l;
+            a.lambda[i] = o.lambda;
+        }
+        let copy = |dst: &mut Vec<D::V>, f: fn(&RenormalisationOut<D>) -> D::V| {
+            dst.iter_mut().zip(out.iter()).for_each(|(d, o)| *d = f(o));
+        };
+        copy(&mut a.grad_rho, |o| o.grad_rho);
+        copy(&mut a.grad_p, |o| o.grad_p);
+        copy(&mut a.normal, |o| o.normal);
+        a.grad_u
+            .iter_mut()
+            .zip(out.iter())
+            .for_each(|(d, o)| *d = o.grad_u);
+        a.div_u
+            .iter_mut()
+            .zip(out.iter())
+            .for_each(|(d, o)| *d = o.div_u);
+        self.renorm_out = out;
+        self.timers.renormalisation += t0.elapsed();
+    }
+
+    /// Largest |du/dt| over fluid particles in the latest rates.
+    pub fn max_acceleration(&self) -> f64 {
+        self.rates
+            .par_iter()
+            .zip(self.kind.par_iter())
+            .with_min_len(4096)
+            .filter(|(_, k)| **k == Kind::Fluid)
+            .map(|(r, _)| (r.q.du + r.d.du).norm2())
+            .reduce(|| 0.0, f64::max)
+            .sqrt()
+    }
+}
+
+impl<D: Dim, K: Kernel, T: Term<D>> System<D> for Simulation<D, K, T> {
+    fn evaluate(&mut self, mode: EvalMode) {
+        if self.cells.needs_rebuild(&self.state.x) {
+            // Mid-step rebuild: no reordering (the integrator holds per-particle buffers).
+            let t0 = Instant::now();
+            self.cells.build(&self.state.x);
+            self.timers.neighbours += t0.elapsed();
+        }
+        if self.config.wall.is_some() {
+            self.wall_pass();
+        } else {
+            self.u_visc.copy_from_slice(&self.state.u);
+        }
+        self.renormalisation_pass();
+        let t0 = Instant::now();
+        let pass = RhsPass {
+            terms: &self.terms,
+            mode,
+            _d: std::marker::PhantomData,
+        };
+        let mut rates = std::mem::take(&mut self.rates);
+        self.cells
+            .run_pass(&self.kernel, &self.fields(), &pass, &mut rates);
+        self.rates = rates;
+        self.timers.pairs += t0.elapsed();
+        self.evaluations += 1;
+        self.rates_valid = mode == EvalMode::Combined;
+    }
+
+    fn rates_valid(&self) -> bool {
+        self.rates_valid
+    }
+
+    fn parts(&mut self) -> Parts<'_, D> {
+        Parts {
+            state: &mut self.state,
+            rates: &self.rates,
+            advance: &self.advance,
+            evolved: self.evolved,
+        }
+    }
+
+    fn state(&self) -> &State<D> {
+        &self.state
+    }
+
+    fn state_changed(&mut self) {
+        if !self.evolved.p {
+            let eos = self.config.eos;
+            let kind = &self.kind;
+            self.state
+                .p
+                .par_iter_mut()
+                .zip(self.state.rho.par_iter())
+                .enumerate()
+                .with_min_len(4096)
+                .for_each(|(i, (p, rho))| {
+                    if kind[i] == Kind::Fluid {
+                        *p = eos.pressure(*rho);
+                    }
+                });
+        }
+        self.rates_valid = false;
+    }
+
+    fn keep_rates(&mut self) {
+        self.rates_valid = true;
+    }
+
+    fn time(&self) -> f64 {
+        self.t
+    }
+
+    fn set_time(&mut self, t: f64) {
+        self.t = t;
+    }
+}
