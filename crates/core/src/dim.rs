@@ -42,6 +42,7 @@ pub trait Vector:
 }
 
 /// Square-matrix operations the solver needs (renormalisation matrices, velocity gradients).
+/// Beware: glam's `Default` for matrices is the identity; accumulators start from [`Matrix::ZERO`].
 pub trait Matrix: Copy + Debug + Default + Send + Sync + 'static + Add<Output = Self> {
     /// Vector type the matrix acts on.
     type V: Vector;

@@ -261,17 +261,29 @@ pub fn set(text: &str, path: &str, value: &str) -> Result<String, String> {
     if let Some(n) = root.find(path) {
         return Ok(format!("{}{}{}", &text[..n.start], value, &text[n.end..]));
     }
-    // Missing: insert into the parent struct when the last segment is a field name.
-    let (last, parent_segs) = segs.split_last().ok_or("empty path")?;
-    let Seg::Field(key) = last else {
-        return Err(format!("`{path}`: index out of range"));
-    };
+    // Missing: insert into the deepest existing struct, wrapping the value in
+    // `(key: ...)` for each missing intermediate field.
     let mut parent = &root;
-    for s in parent_segs {
-        parent = parent
-            .child(s)
-            .ok_or_else(|| format!("`{path}`: no such field"))?;
+    let mut k = 0;
+    while k < segs.len() {
+        match parent.child(&segs[k]) {
+            Some(c) => parent = c,
+            None => break,
+        }
+        k += 1;
     }
+    let mut keys = Vec::new();
+    for s in &segs[k..] {
+        match s {
+            Seg::Field(f) => keys.push(f.clone()),
+            Seg::Index(_) => return Err(format!("`{path}`: index out of range")),
+        }
+    }
+    let mut nested = value.to_string();
+    for key in keys[1..].iter().rev() {
+        nested = format!("({key}: {nested})");
+    }
+    let key = &keys[0];
     let target = match &parent.kind {
         NodeKind::Seq(items) if items.len() == 1 => &items[0],
         _ => parent,
@@ -285,7 +297,7 @@ pub fn set(text: &str, path: &str, value: &str) -> Result<String, String> {
                 ", "
             };
             Ok(format!(
-                "{}{sep}{key}: {value}, {}",
+                "{}{sep}{key}: {nested}, {}",
                 &text[..*close],
                 &text[*close..]
             ))
@@ -320,5 +332,7 @@ mod tests {
         let s = set(DOC, "blocks[0].min[0]", "-1").unwrap();
         assert!(s.contains("min: [-1, 0]"));
         assert!(set(DOC, "blocks[4].min", "1").is_err());
+        let s = set(DOC, "time_step.fixed", "0.1").unwrap();
+        assert!(s.contains("time_step: (fixed: 0.1)"), "{s}");
     }
 }

@@ -40,8 +40,8 @@ pub struct RenormalisationOut<D: Dim> {
     pub div_u: f64,
 }
 
-/// Raw sums.
-#[derive(Copy, Clone, Debug, Default)]
+/// Raw sums (no `Default`: glam's default matrix is the identity).
+#[derive(Copy, Clone, Debug)]
 pub struct RenormAcc<D: Dim> {
     b: D::M,
     g_rho: D::V,
@@ -58,7 +58,14 @@ impl<D: Dim> PairPass<D> for Renormalisation {
         true
     }
     fn init(&self, _f: &Fields<'_, D>, _i: usize) -> RenormAcc<D> {
-        RenormAcc::default()
+        RenormAcc {
+            b: D::M::ZERO,
+            g_rho: D::V::ZERO,
+            g_p: D::V::ZERO,
+            g_u: D::M::ZERO,
+            g_one: D::V::ZERO,
+            div: 0.0,
+        }
     }
     #[inline(always)]
     fn pair(&self, f: &Fields<'_, D>, g: &PairGeom<D>, acc: &mut RenormAcc<D>) {

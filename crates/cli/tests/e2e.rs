@@ -1,0 +1,315 @@
+//! End-to-end runs of the `sph` binary: summary.json, run.mcap read back,
+//! instability and interruption leave readable output, bad input is reported.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn sph() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_sph"));
+    c.current_dir(root());
+    c
+}
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("sph-e2e-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn summary(dir: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join("summary.json")).expect("summary.json");
+    serde_json::from_str(&text).expect("valid JSON")
+}
+
+#[test]
+fn dambreak_runs_and_its_outputs_read_back() {
+    let out = tmp("dambreak");
+    let st = sph()
+        .args([
+            "run",
+            "validation/dambreak/scene.ron",
+            "--t-end",
+            "0.1",
+            "--set",
+            "dx=0.05",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let s = summary(&out);
+    for key in [
+        "scene",
+        "scheme",
+        "dimension",
+        "particles",
+        "fluid_particles",
+        "steps",
+        "rhs_evaluations",
+        "t_end",
+        "wall_seconds",
+        "particle_steps_per_second",
+        "mass_relative_drift",
+        "status",
+    ] {
+        assert!(s.get(key).is_some(), "summary.json lacks {key}");
+    }
+    assert_eq!(s["status"], "ok");
+    assert_eq!(s["scene"], "dambreak");
+    assert_eq!(s["dimension"], 2);
+    assert!((s["t_end"].as_f64().unwrap() - 0.1).abs() < 1e-9);
+    let steps = s["steps"].as_u64().unwrap();
+    assert!(steps > 10);
+    // Kick-drift-kick: one evaluation per step plus the initial one.
+    assert_eq!(s["rhs_evaluations"].as_u64().unwrap(), steps + 1);
+    assert_eq!(s["mass_relative_drift"].as_f64().unwrap(), 0.0);
+    assert!(s["reason"].is_null());
+    let names: Vec<&str> = s["scheme"]["terms"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "continuity",
+            "pressure-gradient",
+            "artificial-viscosity",
+            "gravity"
+        ]
+    );
+    assert_eq!(s["scheme"]["walls"]["slip"], "no-slip");
+
+    let rec = sph_io::read_run(&out.join("run.mcap")).unwrap();
+    assert!(rec.truncated.is_none());
+    assert_eq!(rec.snapshots.len(), 3, "snapshots at 0, 0.05, 0.1");
+    let last = rec.snapshots.last().unwrap();
+    assert!((last.t - 0.1).abs() < 1e-9);
+    assert_eq!(last.len(), s["particles"].as_u64().unwrap() as usize);
+    for f in [
+        "x", "y", "z", "vx", "vy", "pressure", "density", "kind", "id",
+    ] {
+        assert!(last.column(f).is_some(), "missing field {f}");
+    }
+    let fluid = last
+        .column("kind")
+        .unwrap()
+        .iter()
+        .filter(|k| **k == 0.0)
+        .count();
+    assert_eq!(fluid, s["fluid_particles"].as_u64().unwrap() as usize);
+    // The column has started to fall: fluid moves down, walls stay put.
+    let vy = last.column("vy").unwrap();
+    assert!(vy
+        .iter()
+        .zip(last.column("kind").unwrap())
+        .any(|(v, k)| *k == 0.0 && *v < -0.1));
+    assert_eq!(rec.diagnostics.len(), 21);
+    let series = std::fs::read_to_string(out.join("series.csv")).unwrap();
+    let header = series.lines().next().unwrap();
+    assert_eq!(
+        header,
+        "time,dt,kinetic_energy,potential_energy,mass,front,P1,P2,H_left"
+    );
+    assert_eq!(series.lines().count(), 22);
+
+    // VTK export.
+    let vtk = out.join("vtk");
+    assert!(sph()
+        .args(["export", "vtk"])
+        .arg(out.join("run.mcap"))
+        .arg("--out")
+        .arg(&vtk)
+        .status()
+        .unwrap()
+        .success());
+    let pvd = std::fs::read_to_string(vtk.join("particles.pvd")).unwrap();
+    assert_eq!(pvd.matches("<DataSet").count(), 3);
+    assert!(vtk.join("particles_00002.vtp").exists());
+
+    // A file cut short still reads up to the cut.
+    let bytes = std::fs::read(out.join("run.mcap")).unwrap();
+    let cut = out.join("cut.mcap");
+    std::fs::write(&cut, &bytes[..bytes.len() * 2 / 3]).unwrap();
+    let rec = sph_io::read_run(&cut).unwrap();
+    assert!(rec.truncated.is_some());
+    assert!(!rec.snapshots.is_empty());
+}
+
+#[test]
+fn hydrostatic_tank_stays_at_rest() {
+    let out = tmp("hydrostatic");
+    let st = sph()
+        .args([
+            "run",
+            "validation/hydrostatic/scene.ron",
+            "--t-end",
+            "0.5",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(st.success());
+    assert_eq!(summary(&out)["status"], "ok");
+    let rec = sph_io::read_run(&out.join("run.mcap")).unwrap();
+    let last = rec.snapshots.last().unwrap();
+    let (vx, vy, kind) = (
+        last.column("vx").unwrap(),
+        last.column("vy").unwrap(),
+        last.column("kind").unwrap(),
+    );
+    let vmax = (0..last.len())
+        .filter(|&i| kind[i] == 0.0)
+        .map(|i| vx[i].hypot(vy[i]))
+        .fold(0.0, f64::max);
+    // √(gH) = 2.2 m/s: the tank is at rest to a few per cent of it.
+    assert!(vmax < 0.05 * (9.81f64 * 0.5).sqrt(), "max speed {vmax}");
+    // Bottom pressure close to ρ0 g H = 4905 Pa.
+    let last_row = std::fs::read_to_string(out.join("series.csv"))
+        .unwrap()
+        .lines()
+        .last()
+        .unwrap()
+        .to_string();
+    let p: f64 = last_row.split(',').nth(5).unwrap().parse().unwrap();
+    assert!((p - 4905.0).abs() < 0.05 * 4905.0, "bottom pressure {p}");
+}
+
+#[test]
+fn three_dimensional_dambreak_runs() {
+    let out = tmp("db3d");
+    let st = sph()
+        .args([
+            "run",
+            "validation/dambreak-3d/scene.ron",
+            "--t-end",
+            "0.05",
+            "--quiet",
+            "--threads",
+            "2",
+            "--out",
+        ])
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let s = summary(&out);
+    assert_eq!(s["dimension"], 3);
+    assert_eq!(s["status"], "ok");
+    assert_eq!(s["threads"], 2);
+}
+
+#[test]
+fn instability_stops_the_run_with_a_reason_and_a_readable_file() {
+    let out = tmp("unstable");
+    let st = sph()
+        .args([
+            "run",
+            "validation/dambreak/scene.ron",
+            "--set",
+            "dx=0.05",
+            "--set",
+            "scheme.time_step.fixed=0.01",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert_eq!(st.code(), Some(3));
+    let s = summary(&out);
+    assert_eq!(s["status"], "unstable");
+    let reason = s["reason"].as_str().unwrap();
+    assert!(
+        reason.contains("particle") && reason.contains("t = "),
+        "{reason}"
+    );
+    let rec = sph_io::read_run(&out.join("run.mcap")).unwrap();
+    let last = rec.snapshots.last().unwrap();
+    // The last snapshot is the last good state: finite everywhere.
+    assert!(last.column("x").unwrap().iter().all(|v| v.is_finite()));
+    assert!(last
+        .column("pressure")
+        .unwrap()
+        .iter()
+        .all(|v| v.is_finite()));
+}
+
+#[test]
+fn ctrl_c_leaves_a_complete_file() {
+    let out = tmp("interrupt");
+    let mut child = sph()
+        .args([
+            "run",
+            "validation/dambreak/scene.ron",
+            "--t-end",
+            "100",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&out)
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(2500));
+    let st = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let st = child.wait().unwrap();
+    assert_eq!(st.code(), Some(130));
+    let s = summary(&out);
+    assert_eq!(s["status"], "interrupted");
+    assert!(s["t_end"].as_f64().unwrap() < 100.0);
+    let rec = sph_io::read_run(&out.join("run.mcap")).unwrap();
+    assert!(rec.truncated.is_none());
+    assert!(rec.snapshots.len() >= 2);
+}
+
+#[test]
+fn bad_input_is_reported_with_its_position() {
+    let o = sph()
+        .args([
+            "run",
+            "validation/dambreak/scene.ron",
+            "--set",
+            "dx=-1",
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("validation/dambreak/scene.ron:") && err.contains("field `dx`"),
+        "{err}"
+    );
+    let o = sph()
+        .args([
+            "run",
+            "validation/dambreak/scene.ron",
+            "--scheme",
+            "no-such-scheme",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("plain-wcsph"));
+}
+
+#[test]
+fn schemes_are_listed() {
+    let o = sph().arg("schemes").output().unwrap();
+    assert!(o.status.success());
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(s.lines().any(|l| l.starts_with("plain-wcsph ")), "{s}");
+}
