@@ -64,6 +64,40 @@ pub struct Aux<D: Dim> {
     pub nu_t: Vec<f64>,
 }
 
+/// Per-particle quantities derived from the state once per evaluation, so that
+/// the pair loop does no divisions for them.
+#[derive(Clone, Debug, Default)]
+pub struct Derived {
+    /// V = m/ρ.
+    pub vol: Vec<f64>,
+    /// p/ρ².
+    pub p_rho2: Vec<f64>,
+    /// Sound speed c(ρ).
+    pub c: Vec<f64>,
+}
+
+impl Derived {
+    /// Recomputes every entry from the state (parallel, no allocation once sized).
+    pub fn update<E: crate::EquationOfState>(&mut self, rho: &[f64], p: &[f64], m: &[f64], eos: &E) {
+        use rayon::prelude::*;
+        let n = rho.len();
+        self.vol.resize(n, 0.0);
+        self.p_rho2.resize(n, 0.0);
+        self.c.resize(n, 0.0);
+        self.vol
+            .par_iter_mut()
+            .zip(self.p_rho2.par_iter_mut())
+            .zip(self.c.par_iter_mut())
+            .enumerate()
+            .with_min_len(4096)
+            .for_each(|(i, ((v, pr), c))| {
+                *v = m[i] / rho[i];
+                *pr = p[i] / (rho[i] * rho[i]);
+                *c = eos.sound_speed(rho[i]);
+            });
+    }
+}
+
 /// Read-only view of everything a term may read during a pass.
 #[derive(Copy, Clone)]
 pub struct Fields<'a, D: Dim> {
@@ -81,6 +115,8 @@ pub struct Fields<'a, D: Dim> {
     pub m: &'a [f64],
     /// Kinds.
     pub kind: &'a [Kind],
+    /// Derived per-particle quantities (volume, p/ρ², sound speed).
+    pub derived: &'a Derived,
     /// Pre-pass results.
     pub aux: &'a Aux<D>,
     /// Simulated time.
@@ -91,7 +127,17 @@ impl<'a, D: Dim> Fields<'a, D> {
     /// Volume V_i = m_i / ρ_i.
     #[inline(always)]
     pub fn vol(&self, i: usize) -> f64 {
-        self.m[i] / self.rho[i]
+        self.derived.vol[i]
+    }
+    /// p_i / ρ_i².
+    #[inline(always)]
+    pub fn p_rho2(&self, i: usize) -> f64 {
+        self.derived.p_rho2[i]
+    }
+    /// Sound speed c_i from the equation of state.
+    #[inline(always)]
+    pub fn c(&self, i: usize) -> f64 {
+        self.derived.c[i]
     }
     /// True for fluid particles.
     #[inline(always)]

@@ -3,7 +3,7 @@
 use crate::setup::ParticleSet;
 use rayon::prelude::*;
 use sph_core::{
-    permute_vec, Aux, Dim, Eos, EquationOfState, EvalMode, Evolved, Fields, Kind, Needs, Parts,
+    permute_vec, Aux, Derived, Dim, Eos, EquationOfState, EvalMode, Evolved, Fields, Kind, Needs, Parts,
     RatePair, RhsPass, State, System, Term, Vector,
 };
 use sph_kernels::Kernel;
@@ -65,6 +65,7 @@ pub struct Simulation<D: Dim, K: Kernel, T: Term<D>> {
     pub timers: Timers,
     advance: Vec<bool>,
     u_visc: Vec<D::V>,
+    derived: Derived,
     rates: Vec<RatePair<D>>,
     rates_valid: bool,
     wall_out: Vec<WallState<D>>,
@@ -112,6 +113,7 @@ impl<D: Dim, K: Kernel, T: Term<D>> Simulation<D, K, T> {
         let advance = set.kind.iter().map(|k| *k == Kind::Fluid).collect();
         let mut sim = Simulation {
             u_visc: set.state.u.clone(),
+            derived: Derived::default(),
             state: set.state,
             kind: set.kind,
             id: (0..n as u32).collect(),
@@ -146,6 +148,8 @@ impl<D: Dim, K: Kernel, T: Term<D>> Simulation<D, K, T> {
         };
         sim.begin_step();
         sim.state_changed();
+        let eos = sim.config.eos;
+        sim.derived.update(&sim.state.rho, &sim.state.p, &sim.state.m, &eos);
         Ok(sim)
     }
 
@@ -186,6 +190,7 @@ impl<D: Dim, K: Kernel, T: Term<D>> Simulation<D, K, T> {
         permute_vec(&mut self.advance, order, &mut self.scratch_bool);
         permute_vec(&mut self.rates, order, &mut self.scratch_rates);
         self.cells.reordered(&self.state.x);
+        self.cells.build_list(&self.state.x);
         self.timers.neighbours += t0.elapsed();
     }
 
@@ -198,6 +203,7 @@ impl<D: Dim, K: Kernel, T: Term<D>> Simulation<D, K, T> {
             p: &self.state.p,
             m: &self.state.m,
             kind: &self.kind,
+            derived: &self.derived,
             aux: &self.aux,
             t: self.t,
         }
@@ -282,13 +288,16 @@ impl<D: Dim, K: Kernel, T: Term<D>> System<D> for Simulation<D, K, T> {
             // Mid-step rebuild: no reordering (the integrator holds per-particle buffers).
             let t0 = Instant::now();
             self.cells.build(&self.state.x);
+            self.cells.build_list(&self.state.x);
             self.timers.neighbours += t0.elapsed();
         }
+        let eos = self.config.eos;
         if self.config.wall.is_some() {
             self.wall_pass();
         } else {
             self.u_visc.copy_from_slice(&self.state.u);
         }
+        self.derived.update(&self.state.rho, &self.state.p, &self.state.m, &eos);
         self.renormalisation_pass();
         let t0 = Instant::now();
         let pass = RhsPass {

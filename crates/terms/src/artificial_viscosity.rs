@@ -38,7 +38,7 @@ impl<D: Dim> Term<D> for ArtificialViscosity {
         let ur = u_ij.dot(g.r_ij);
         if ur < 0.0 {
             let mu = self.h * ur / (g.r2 + eta2(self.h));
-            let c = 0.5 * (self.eos.sound_speed(f.rho[i]) + self.eos.sound_speed(f.rho[j]));
+            let c = 0.5 * (f.c(i) + f.c(j));
             let rho = 0.5 * (f.rho[i] + f.rho[j]);
             let pi_ij = -self.alpha * c * mu / rho;
             acc.du -= g.grad_w * (f.m[j] * pi_ij);

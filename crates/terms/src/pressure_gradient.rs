@@ -33,10 +33,7 @@ impl<D: Dim> Term<D> for PressureGradient {
     fn pair(&self, f: &Fields<'_, D>, g: &PairGeom<D>, acc: &mut Rates<D>) {
         let (i, j) = (g.i, g.j);
         let c = match self.form {
-            PressureForm::Symmetric => {
-                let (ri, rj) = (f.rho[i], f.rho[j]);
-                f.m[j] * (f.p[i] / (ri * ri) + f.p[j] / (rj * rj))
-            }
+            PressureForm::Symmetric => f.m[j] * (f.p_rho2(i) + f.p_rho2(j)),
             PressureForm::Sum => (f.p[i] + f.p[j]) * f.vol(j) / f.rho[i],
         };
         acc.du -= g.grad_w * c;

@@ -3,7 +3,7 @@
 
 use glam::DVec2;
 use proptest::prelude::*;
-use sph_core::{Aux, Eos, EquationOfState, Fields, Kind, LinearEos, Matrix, Needs, D2};
+use sph_core::{Aux, Derived, Eos, EquationOfState, Fields, Kind, LinearEos, Matrix, Needs, D2};
 use sph_kernels::{Kernel, WendlandC2};
 use sph_neighbours::{CellList, Grid};
 use sph_terms::{AdamiWall, Renormalisation, RenormalisationOut, WallSlip, WallState};
@@ -59,7 +59,7 @@ proptest! {
         let aux = Aux::default();
         let pass = Renormalisation { needs: Needs::GRAD_RHO.union(Needs::GRAD_P).union(Needs::GRAD_U) };
         let mut out = vec![RenormalisationOut::<D2>::default(); s.x.len()];
-        cl.run_pass(&k, &fields(&s, &aux), &pass, &mut out);
+        cl.run_pass(&k, &fields(&s, &aux, &mut Derived::default()), &pass, &mut out);
         let mut checked = 0;
         for (i, o) in out.iter().enumerate() {
             let inner = s.x[i].min_element() > 2.0 * h && s.x[i].max_element() < 1.0 - 2.0 * h;
@@ -131,7 +131,7 @@ fn wall_extrapolation_reproduces_hydrostatic_pressure() {
         central: None,
     };
     let mut out = vec![WallState::<D2>::default(); s.x.len()];
-    cl.run_pass(&k, &fields(&s, &aux), &pass, &mut out);
+    cl.run_pass(&k, &fields(&s, &aux, &mut Derived::default()), &pass, &mut out);
     for i in 0..s.x.len() {
         if s.kind[i] == Kind::Wall && s.x[i].y > -2.0 * dx {
             let exact = 1000.0 * g * (depth - s.x[i].y);
