@@ -33,17 +33,34 @@ pub trait Kernel: Copy + Send + Sync + std::fmt::Debug + 'static {
     fn h(&self) -> f64;
     /// Precomputed (σ/h^d, σ/h^(d+1)).
     fn norms(&self) -> (f64, f64);
+    /// Precomputed 1/h and σ/h^(d+2).
+    fn inv_h_n2(&self) -> (f64, f64);
 
     /// Support radius.
     #[inline(always)]
     fn radius(&self) -> f64 {
         Self::SUPPORT * self.h()
     }
+    /// Shape f(q) and f'(q)/q (finite at q = 0 for the Wendland kernels, which override
+    /// this to avoid the division).
+    #[inline(always)]
+    fn shape_over_q(q: f64) -> (f64, f64) {
+        let (f, df) = Self::shape(q);
+        (f, if q > 0.0 { df / q } else { 0.0 })
+    }
+    /// W(r) and (dW/dr)/r, so that ∇_iW_ij = r_ij · (dW/dr)/r.
+    #[inline(always)]
+    fn w_dw_over_r(&self, r: f64) -> (f64, f64) {
+        let n0 = self.norms().0;
+        let (inv_h, n2) = self.inv_h_n2();
+        let (f, g) = Self::shape_over_q(r * inv_h);
+        (n0 * f, n2 * g)
+    }
     /// W(r) and dW/dr.
     #[inline(always)]
     fn w_dw(&self, r: f64) -> (f64, f64) {
         let (n0, n1) = self.norms();
-        let (f, df) = Self::shape(r / self.h());
+        let (f, df) = Self::shape(r * self.inv_h_n2().0);
         (n0 * f, n1 * df)
     }
     /// W(r).
@@ -110,8 +127,10 @@ macro_rules! kernel_storage {
         #[derive(Copy, Clone, Debug, PartialEq)]
         pub struct $t {
             h: f64,
+            inv_h: f64,
             n0: f64,
             n1: f64,
+            n2: f64,
         }
         impl $t {
             fn build(h: f64, dim: usize) -> Self {
@@ -119,8 +138,10 @@ macro_rules! kernel_storage {
                 let hd = h.powi(dim as i32);
                 $t {
                     h,
+                    inv_h: 1.0 / h,
                     n0: s / hd,
                     n1: s / (hd * h),
+                    n2: s / (hd * h * h),
                 }
             }
         }
@@ -141,6 +162,10 @@ macro_rules! kernel_accessors {
         #[inline(always)]
         fn norms(&self) -> (f64, f64) {
             (self.n0, self.n1)
+        }
+        #[inline(always)]
+        fn inv_h_n2(&self) -> (f64, f64) {
+            (self.inv_h, self.n2)
         }
     };
 }

@@ -111,3 +111,21 @@ fn compact_support_and_positivity() {
     check::<CubicSpline>();
     check::<QuinticSpline>();
 }
+
+proptest! {
+    #[test]
+    fn gradient_factor_matches_derivative_over_r(q in 0.001f64..2.999, dim in 2usize..4) {
+        fn check<K: Kernel>(r: f64, dim: usize) {
+            let k = K::new(0.8, dim);
+            let (w, g) = k.w_dw_over_r(r);
+            let (w2, dw) = k.w_dw(r);
+            assert!((w - w2).abs() <= 1e-14 * k.norms().0);
+            assert!((g * r - dw).abs() <= 1e-12 * k.norms().1, "{}: {} vs {}", K::NAME, g * r, dw);
+        }
+        let r = q * 0.8;
+        check::<WendlandC2>(r, dim);
+        check::<WendlandC4>(r, dim);
+        check::<CubicSpline>(r, dim);
+        check::<QuinticSpline>(r, dim);
+    }
+}

@@ -57,9 +57,8 @@ impl<D: Dim> CellList<D> {
                 return;
             }
             let r = r2.sqrt();
-            let (w, dw) = kernel.w_dw(r);
-            // r > 0 for distinct particles; coincident ones get no gradient.
-            let s = if r > 0.0 { dw / r } else { 0.0 };
+            // ∇W = r_ij W'(r)/r; zero for coincident particles since r_ij = 0.
+            let (w, s) = kernel.w_dw_over_r(r);
             let g = PairGeom {
                 i,
                 j,
