@@ -23,9 +23,10 @@ pub struct BenchArgs {
     /// Timed steps.
     #[arg(long, default_value_t = 200)]
     pub steps: usize,
-    /// Untimed warm-up steps.
-    #[arg(long, default_value_t = 20)]
-    pub warmup: usize,
+    /// Simulated warm-up time before timing, so that the flow and its neighbour-list
+    /// rebuild rate are developed (0.2 s: the dam-break surge is under way).
+    #[arg(long, default_value_t = 0.2)]
+    pub warmup: f64,
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -51,26 +52,13 @@ pub fn bench(a: BenchArgs) -> ExitCode {
     if threads.is_empty() {
         threads = if cores > 1 { vec![1, cores] } else { vec![1] };
     }
-    let mut rows = Vec::new();
-    for &t in &threads {
-        let pool = match rayon::ThreadPoolBuilder::new()
-            .num_threads(t.max(1))
-            .build()
-        {
-            Ok(p) => p,
-            Err(e) => {
-                eprintln!("error: thread pool: {e}");
-                return ExitCode::from(2);
-            }
-        };
-        match pool.install(|| sph_solver::bench_scene(&scene, &scheme, a.warmup, a.steps)) {
-            Ok(r) => rows.push((t, r)),
-            Err(e) => {
-                eprintln!("error: {e}");
-                return ExitCode::from(2);
-            }
+    let rows = match sph_solver::bench_scene(&scene, &scheme, a.warmup, a.steps, &threads) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
         }
-    }
+    };
     if a.json {
         let v: Vec<_> = rows
             .iter()
@@ -81,6 +69,10 @@ pub fn bench(a: BenchArgs) -> ExitCode {
         println!(
             "scene {} with {}: {} particles ({} fluid)",
             scene.name, scheme.name, rows[0].1.particles, rows[0].1.fluid_particles
+        );
+        println!(
+            "timed {} steps from t = {} s (warm-up), {} neighbour-list builds, {:.1} list entries per particle",
+            a.steps, a.warmup, rows[0].1.neighbour_builds, rows[0].1.mean_list_entries
         );
         println!("threads  M particle-steps/s  RHS/s    neighbours  walls   renorm  pairs (s)");
         for (t, r) in &rows {

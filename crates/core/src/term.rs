@@ -78,7 +78,13 @@ pub struct Derived {
 
 impl Derived {
     /// Recomputes every entry from the state (parallel, no allocation once sized).
-    pub fn update<E: crate::EquationOfState>(&mut self, rho: &[f64], p: &[f64], m: &[f64], eos: &E) {
+    pub fn update<E: crate::EquationOfState>(
+        &mut self,
+        rho: &[f64],
+        p: &[f64],
+        m: &[f64],
+        eos: &E,
+    ) {
         use rayon::prelude::*;
         let n = rho.len();
         self.vol.resize(n, 0.0);
@@ -487,16 +493,32 @@ pub struct RatePair<D: Dim> {
 }
 
 /// The fused right-hand side of a term set, as a [`PairPass`] over fluid particles.
-pub struct RhsPass<'t, D: Dim, T: Term<D>> {
+/// The evaluation mode is a const parameter (0 combined, 1 split, 2 standard only),
+/// so that routing terms to Q or D costs nothing in the pair loop.
+pub struct RhsPass<'t, D: Dim, T: Term<D>, const MODE: u8> {
     /// The composed terms.
     pub terms: &'t T,
-    /// What to evaluate.
-    pub mode: EvalMode,
     /// Marker.
     pub _d: std::marker::PhantomData<D>,
 }
 
-impl<'t, D: Dim, T: Term<D>> PairPass<D> for RhsPass<'t, D, T> {
+impl<'t, D: Dim, T: Term<D>, const MODE: u8> RhsPass<'t, D, T, MODE> {
+    /// The pass for `terms`.
+    pub fn new(terms: &'t T) -> Self {
+        RhsPass {
+            terms,
+            _d: std::marker::PhantomData,
+        }
+    }
+    /// The mode of this instantiation.
+    pub const MODE_VALUE: EvalMode = match MODE {
+        0 => EvalMode::Combined,
+        1 => EvalMode::Split,
+        _ => EvalMode::StandardOnly,
+    };
+}
+
+impl<'t, D: Dim, T: Term<D>, const MODE: u8> PairPass<D> for RhsPass<'t, D, T, MODE> {
     type Acc = RatePair<D>;
     type Out = RatePair<D>;
     #[inline(always)]
@@ -510,18 +532,18 @@ impl<'t, D: Dim, T: Term<D>> PairPass<D> for RhsPass<'t, D, T> {
     #[inline(always)]
     fn pair(&self, f: &Fields<'_, D>, g: &PairGeom<D>, acc: &mut RatePair<D>) {
         self.terms
-            .pair_mode(self.mode, f, g, &mut acc.q, &mut acc.d);
+            .pair_mode(Self::MODE_VALUE, f, g, &mut acc.q, &mut acc.d);
     }
     #[inline(always)]
     fn finish(&self, f: &Fields<'_, D>, i: usize, mut acc: RatePair<D>, out: &mut RatePair<D>) {
         self.terms
-            .particle_mode(self.mode, f, i, &mut acc.q, &mut acc.d);
+            .particle_mode(Self::MODE_VALUE, f, i, &mut acc.q, &mut acc.d);
         // Advection velocity: dx/dt = u + δu (+ any correction the terms added).
         acc.q.dx += f.u[i];
         if let Some(du) = f.aux.delta_u.get(i) {
             acc.q.dx += *du;
         }
-        match self.mode {
+        match Self::MODE_VALUE {
             // Keep the frozen D of the first stage.
             EvalMode::StandardOnly => out.q = acc.q,
             _ => *out = acc,

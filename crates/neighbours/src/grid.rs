@@ -314,7 +314,15 @@ impl<D: Dim> CellList<D> {
                         }
                     }
                 }
-                let sign = |s: f64| if s > 0.0 { 2u8 } else if s < 0.0 { 0 } else { 1 };
+                let sign = |s: f64| {
+                    if s > 0.0 {
+                        2u8
+                    } else if s < 0.0 {
+                        0
+                    } else {
+                        1
+                    }
+                };
                 for &(c0, c1, sx) in &xrange[..nr] {
                     let code = sign(sx) + 3 * sign(sy) + 9 * sign(sz);
                     let lo = self.start[c0] as usize;
@@ -409,11 +417,15 @@ impl<D: Dim> CellList<D> {
         count.resize(n, 0);
         {
             let this = &*self;
-            count.par_iter_mut().enumerate().with_min_len(256).for_each(|(i, c)| {
-                let mut k = 0u32;
-                this.visit(x, x[i], this.cell_coords(i), i, reach, |_, _, _, _| k += 1);
-                *c = k;
-            });
+            count
+                .par_iter_mut()
+                .enumerate()
+                .with_min_len(256)
+                .for_each(|(i, c)| {
+                    let mut k = 0u32;
+                    this.visit(x, x[i], this.cell_coords(i), i, reach, |_, _, _, _| k += 1);
+                    *c = k;
+                });
         }
         self.list_start.resize(n + 1, 0);
         let mut acc = 0u32;
@@ -474,7 +486,15 @@ fn axis_neighbour(g: &Grid, axis: usize, c: usize, d: i64) -> Option<(usize, f64
 
 /// Fills the Verlet list of particles lo..hi into `list` (and `shift` when periodic),
 /// splitting the work recursively over rayon.
-fn fill<D: Dim>(cl: &CellList<D>, x: &[D::V], reach: f64, lo: usize, hi: usize, list: &mut [u32], shift: &mut [u8]) {
+fn fill<D: Dim>(
+    cl: &CellList<D>,
+    x: &[D::V],
+    reach: f64,
+    lo: usize,
+    hi: usize,
+    list: &mut [u32],
+    shift: &mut [u8],
+) {
     if hi - lo <= 512 {
         let base = cl.list_start[lo] as usize;
         for i in lo..hi {
@@ -492,6 +512,13 @@ fn fill<D: Dim>(cl: &CellList<D>, x: &[D::V], reach: f64, lo: usize, hi: usize, 
     let mid = (lo + hi) / 2;
     let split = (cl.list_start[mid] - cl.list_start[lo]) as usize;
     let (l1, l2) = list.split_at_mut(split);
-    let (s1, s2) = if shift.is_empty() { (&mut [][..], &mut [][..]) } else { shift.split_at_mut(split) };
-    rayon::join(|| fill(cl, x, reach, lo, mid, l1, s1), || fill(cl, x, reach, mid, hi, l2, s2));
+    let (s1, s2) = if shift.is_empty() {
+        (&mut [][..], &mut [][..])
+    } else {
+        shift.split_at_mut(split)
+    };
+    rayon::join(
+        || fill(cl, x, reach, lo, mid, l1, s1),
+        || fill(cl, x, reach, mid, hi, l2, s2),
+    );
 }

@@ -302,6 +302,12 @@ pub struct BenchResult {
     pub steps: usize,
     /// Right-hand-side evaluations in the timed steps.
     pub rhs_evaluations: usize,
+    /// Neighbour-list builds in the timed steps.
+    pub neighbour_builds: usize,
+    /// Mean Verlet-list entries per particle (neighbours within the support plus skin).
+    pub mean_list_entries: f64,
+    /// Simulated time at the end of the timed steps.
+    pub simulated_time: f64,
     /// Seconds of the timed steps.
     pub seconds: f64,
     /// particles × steps / seconds.
@@ -318,27 +324,30 @@ pub struct BenchResult {
     pub pairs_seconds: f64,
 }
 
-/// Times `steps` steps of a scene (after `warmup` untimed ones), without output.
+/// Warms a scene up to simulated time `warmup` (so that the flow, and with it the
+/// neighbour-list rebuild rate, is developed), then times `steps` steps under each
+/// thread count in turn, without output.
 pub fn bench_scene(
     scene: &Scene,
     scheme: &SchemeSpec,
-    warmup: usize,
+    warmup: f64,
     steps: usize,
-) -> Result<BenchResult, String> {
+    threads: &[usize],
+) -> Result<Vec<(usize, BenchResult)>, String> {
     macro_rules! go {
         ($d:ty) => {
             match scheme.kernel {
                 KernelKind::WendlandC2 => {
-                    bench_with::<$d, WendlandC2>(scene, scheme, warmup, steps)
+                    bench_with::<$d, WendlandC2>(scene, scheme, warmup, steps, threads)
                 }
                 KernelKind::WendlandC4 => {
-                    bench_with::<$d, WendlandC4>(scene, scheme, warmup, steps)
+                    bench_with::<$d, WendlandC4>(scene, scheme, warmup, steps, threads)
                 }
                 KernelKind::CubicSpline => {
-                    bench_with::<$d, CubicSpline>(scene, scheme, warmup, steps)
+                    bench_with::<$d, CubicSpline>(scene, scheme, warmup, steps, threads)
                 }
                 KernelKind::QuinticSpline => {
-                    bench_with::<$d, QuinticSpline>(scene, scheme, warmup, steps)
+                    bench_with::<$d, QuinticSpline>(scene, scheme, warmup, steps, threads)
                 }
             }
         };
@@ -353,9 +362,10 @@ pub fn bench_scene(
 fn bench_with<D: Dim, K: Kernel>(
     scene: &Scene,
     scheme: &SchemeSpec,
-    warmup: usize,
+    warmup: f64,
     steps: usize,
-) -> Result<BenchResult, String> {
+    threads: &[usize],
+) -> Result<Vec<(usize, BenchResult)>, String> {
     use sph_core::System;
     let mut sim = build::<D, K>(scene, scheme)?;
     let settings = run_settings(
@@ -366,36 +376,55 @@ fn bench_with<D: Dim, K: Kernel>(
     );
     let mut integrator = Integrator::<D>::new(scheme.integrator);
     sim.evaluate(sph_core::EvalMode::Combined);
-    let mut advance = |sim: &mut Simulation<D, K, StandardTerms<D>>, n: usize| {
-        for _ in 0..n {
-            sim.begin_step();
-            let dt = runner::time_step(sim, &settings);
-            integrator.step(sim, dt);
-        }
+    let mut step = |sim: &mut Simulation<D, K, StandardTerms<D>>| {
+        sim.begin_step();
+        let dt = runner::time_step(sim, &settings);
+        integrator.step(sim, dt);
     };
-    advance(&mut sim, warmup);
-    sim.timers = Timers::default();
-    let e0 = sim.evaluations;
-    let t0 = std::time::Instant::now();
-    advance(&mut sim, steps);
-    let seconds = t0.elapsed().as_secs_f64();
-    let evals = sim.evaluations - e0;
-    let n = sim.len();
-    Ok(BenchResult {
-        particles: n,
-        fluid_particles: sim
-            .kind
-            .iter()
-            .filter(|k| **k == sph_core::Kind::Fluid)
-            .count(),
-        steps,
-        rhs_evaluations: evals,
-        seconds,
-        particle_steps_per_second: n as f64 * steps as f64 / seconds,
-        rhs_evaluations_per_second: evals as f64 / seconds,
-        neighbours_seconds: sim.timers.neighbours.as_secs_f64(),
-        walls_seconds: sim.timers.walls.as_secs_f64(),
-        renormalisation_seconds: sim.timers.renormalisation.as_secs_f64(),
-        pairs_seconds: sim.timers.pairs.as_secs_f64(),
-    })
+    while sim.time() < warmup {
+        step(&mut sim);
+    }
+    let mut out = Vec::new();
+    for &t in threads {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(t.max(1))
+            .build()
+            .map_err(|e| e.to_string())?;
+        sim.timers = Timers::default();
+        let e0 = sim.evaluations;
+        let b0 = sim.cells.builds();
+        let t0 = std::time::Instant::now();
+        pool.install(|| {
+            for _ in 0..steps {
+                step(&mut sim);
+            }
+        });
+        let seconds = t0.elapsed().as_secs_f64();
+        let evals = sim.evaluations - e0;
+        let n = sim.len();
+        out.push((
+            t,
+            BenchResult {
+                particles: n,
+                fluid_particles: sim
+                    .kind
+                    .iter()
+                    .filter(|k| **k == sph_core::Kind::Fluid)
+                    .count(),
+                steps,
+                rhs_evaluations: evals,
+                neighbour_builds: sim.cells.builds() - b0,
+                mean_list_entries: sim.cells.list_len() as f64 / n as f64,
+                seconds,
+                particle_steps_per_second: n as f64 * steps as f64 / seconds,
+                rhs_evaluations_per_second: evals as f64 / seconds,
+                neighbours_seconds: sim.timers.neighbours.as_secs_f64(),
+                walls_seconds: sim.timers.walls.as_secs_f64(),
+                renormalisation_seconds: sim.timers.renormalisation.as_secs_f64(),
+                pairs_seconds: sim.timers.pairs.as_secs_f64(),
+                simulated_time: sim.time(),
+            },
+        ));
+    }
+    Ok(out)
 }

@@ -3,8 +3,8 @@
 use crate::setup::ParticleSet;
 use rayon::prelude::*;
 use sph_core::{
-    permute_vec, Aux, Derived, Dim, Eos, EquationOfState, EvalMode, Evolved, Fields, Kind, Needs, Parts,
-    RatePair, RhsPass, State, System, Term, Vector,
+    permute_vec, Aux, Derived, Dim, Eos, EquationOfState, EvalMode, Evolved, Fields, Kind, Needs,
+    Parts, RatePair, RhsPass, State, System, Term, Vector,
 };
 use sph_kernels::Kernel;
 use sph_neighbours::{BuildError, CellList, Grid};
@@ -149,7 +149,8 @@ impl<D: Dim, K: Kernel, T: Term<D>> Simulation<D, K, T> {
         sim.begin_step();
         sim.state_changed();
         let eos = sim.config.eos;
-        sim.derived.update(&sim.state.rho, &sim.state.p, &sim.state.m, &eos);
+        sim.derived
+            .update(&sim.state.rho, &sim.state.p, &sim.state.m, &eos);
         Ok(sim)
     }
 
@@ -297,17 +298,25 @@ impl<D: Dim, K: Kernel, T: Term<D>> System<D> for Simulation<D, K, T> {
         } else {
             self.u_visc.copy_from_slice(&self.state.u);
         }
-        self.derived.update(&self.state.rho, &self.state.p, &self.state.m, &eos);
+        self.derived
+            .update(&self.state.rho, &self.state.p, &self.state.m, &eos);
         self.renormalisation_pass();
         let t0 = Instant::now();
-        let pass = RhsPass {
-            terms: &self.terms,
-            mode,
-            _d: std::marker::PhantomData,
-        };
         let mut rates = std::mem::take(&mut self.rates);
-        self.cells
-            .run_pass(&self.kernel, &self.fields(), &pass, &mut rates);
+        let (k, f, t) = (&self.kernel, self.fields(), &self.terms);
+        match mode {
+            EvalMode::Combined => {
+                self.cells
+                    .run_pass(k, &f, &RhsPass::<D, T, 0>::new(t), &mut rates)
+            }
+            EvalMode::Split => self
+                .cells
+                .run_pass(k, &f, &RhsPass::<D, T, 1>::new(t), &mut rates),
+            EvalMode::StandardOnly => {
+                self.cells
+                    .run_pass(k, &f, &RhsPass::<D, T, 2>::new(t), &mut rates)
+            }
+        }
         self.rates = rates;
         self.timers.pairs += t0.elapsed();
         self.evaluations += 1;

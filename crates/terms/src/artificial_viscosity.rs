@@ -35,14 +35,13 @@ impl<D: Dim> Term<D> for ArtificialViscosity {
     fn pair(&self, f: &Fields<'_, D>, g: &PairGeom<D>, acc: &mut Rates<D>) {
         let (i, j) = (g.i, g.j);
         let u_ij = f.u_visc[i] - f.u_visc[j];
-        let ur = u_ij.dot(g.r_ij);
-        if ur < 0.0 {
-            let mu = self.h * ur / (g.r2 + eta2(self.h));
-            let c = 0.5 * (f.c(i) + f.c(j));
-            let rho = 0.5 * (f.rho[i] + f.rho[j]);
-            let pi_ij = -self.alpha * c * mu / rho;
-            acc.du -= g.grad_w * (f.m[j] * pi_ij);
-        }
+        // Branch-free: receding pairs (u_ij·r_ij ≥ 0) get ur = 0, hence Π_ij = 0.
+        let ur = u_ij.dot(g.r_ij).min(0.0);
+        // Π_ij = −α c̄ h ur / ((r² + η²) ρ̄), with c̄ and ρ̄ the pair means (one division).
+        let c_bar = 0.5 * (f.c(i) + f.c(j));
+        let rho_bar = 0.5 * (f.rho[i] + f.rho[j]);
+        let pi_ij = -self.alpha * c_bar * self.h * ur / ((g.r2 + eta2(self.h)) * rho_bar);
+        acc.du -= g.grad_w * (f.m[j] * pi_ij);
     }
     fn dt_bound(&self) -> Option<f64> {
         (self.alpha > 0.0).then(|| self.h / (self.alpha * self.eos.c0()))

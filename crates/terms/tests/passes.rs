@@ -131,7 +131,12 @@ fn wall_extrapolation_reproduces_hydrostatic_pressure() {
         central: None,
     };
     let mut out = vec![WallState::<D2>::default(); s.x.len()];
-    cl.run_pass(&k, &fields(&s, &aux, &mut Derived::default()), &pass, &mut out);
+    cl.run_pass(
+        &k,
+        &fields(&s, &aux, &mut Derived::default()),
+        &pass,
+        &mut out,
+    );
     for i in 0..s.x.len() {
         if s.kind[i] == Kind::Wall && s.x[i].y > -2.0 * dx {
             let exact = 1000.0 * g * (depth - s.x[i].y);
