@@ -67,14 +67,14 @@ pub fn load(
     Ok((scene, scheme))
 }
 
-/// Installs the rayon pool.
-pub fn threads(n: Option<usize>) -> usize {
-    if let Some(n) = n {
-        let _ = rayon::ThreadPoolBuilder::new()
-            .num_threads(n.max(1))
-            .build_global();
-    }
-    rayon::current_num_threads()
+/// A pool of `n` threads (default: all cores). The time loop runs inside it, so that
+/// its parallel loops start from a worker thread and do not allocate.
+pub fn pool(n: Option<usize>) -> Result<rayon::ThreadPool, String> {
+    let n = n.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |c| c.get()));
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n.max(1))
+        .build()
+        .map_err(|e| e.to_string())
 }
 
 /// `sph run`: exit 0 when ok, 3 when unstable, 130 when interrupted, 2 on bad input.
@@ -88,7 +88,14 @@ pub fn run(a: RunArgs) -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let threads = threads(a.threads);
+    let pool = match pool(a.threads) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: thread pool: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let threads = pool.current_num_threads();
     let out = a
         .out
         .unwrap_or_else(|| PathBuf::from(format!("out/{}-{}", scene.name, scheme.name)));
@@ -126,7 +133,7 @@ pub fn run(a: RunArgs) -> ExitCode {
             }
         }));
     }
-    let result = sph_solver::run_scene(&scene, &scheme, stop, &mut outputs);
+    let result = pool.install(|| sph_solver::run_scene(&scene, &scheme, stop, &mut outputs));
     let finish = outputs.finish();
     outputs.on_progress = None;
     let report = match result {

@@ -23,7 +23,7 @@ pub struct RunOutputs {
     /// Snapshots written.
     pub snapshots: usize,
     /// Optional progress callback (time, steps).
-    pub on_progress: Option<Box<dyn FnMut(f64, usize)>>,
+    pub on_progress: Option<Box<dyn FnMut(f64, usize) + Send>>,
 }
 
 impl RunOutputs {

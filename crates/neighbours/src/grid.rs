@@ -434,9 +434,18 @@ impl<D: Dim> CellList<D> {
             acc += count[i];
         }
         self.list_start[n] = acc;
-        self.list.resize(acc as usize, 0);
+        // Grow with headroom so that small changes of the neighbour count do not reallocate.
+        let need = acc as usize;
+        if need > self.list.capacity() {
+            self.list.reserve(need + need / 4 - self.list.len());
+        }
+        self.list.resize(need, 0);
         if periodic {
-            self.list_shift.resize(acc as usize, 0);
+            if need > self.list_shift.capacity() {
+                self.list_shift
+                    .reserve(need + need / 4 - self.list_shift.len());
+            }
+            self.list_shift.resize(need, 0);
         } else {
             self.list_shift.clear();
         }

@@ -12,7 +12,7 @@ fn default_k_nu() -> f64 {
     0.125
 }
 fn default_skin() -> f64 {
-    0.1
+    0.3
 }
 
 /// A scheme preset, as read from `schemes/NAME.ron`.
@@ -38,7 +38,8 @@ pub struct SchemeSpec {
     /// Time-step control.
     #[serde(default)]
     pub time_step: TimeStepSpec,
-    /// Neighbour-list skin as a fraction of the kernel support.
+    /// Neighbour-list skin as a fraction of the kernel support (default 0.3: rejected
+    /// list entries cost a distance check, rebuilds a full cell sweep).
     #[serde(default = "default_skin")]
     pub neighbour_skin: f64,
 }

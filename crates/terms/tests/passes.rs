@@ -17,7 +17,13 @@ struct Set {
     kind: Vec<Kind>,
 }
 
-fn fields<'a>(s: &'a Set, aux: &'a Aux<D2>) -> Fields<'a, D2> {
+fn fields<'a>(s: &'a Set, aux: &'a Aux<D2>, derived: &'a mut Derived) -> Fields<'a, D2> {
+    let eos = Eos::Linear(LinearEos {
+        rho0: 1000.0,
+        c0: 20.0,
+        background: 0.0,
+    });
+    derived.update(&s.rho, &s.p, &s.m, &eos);
     Fields {
         x: &s.x,
         u: &s.u,
@@ -26,6 +32,7 @@ fn fields<'a>(s: &'a Set, aux: &'a Aux<D2>) -> Fields<'a, D2> {
         p: &s.p,
         m: &s.m,
         kind: &s.kind,
+        derived,
         aux,
         t: 0.0,
     }
