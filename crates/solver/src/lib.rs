@@ -12,6 +12,7 @@ pub mod probes;
 pub mod runner;
 pub mod setup;
 pub mod simulation;
+pub mod slots;
 
 pub use probes::{Diagnostics, ProbeSet};
 pub use runner::{run, Observer, Outcome, RunSettings, Snapshot, Status, TimeStep};
@@ -29,12 +30,14 @@ use sph_terms::{
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
-/// The term set the scheme presets compose: each slot is on or off per run.
+/// The term set the scheme presets compose. Pair-level families are enum slots
+/// ([`slots::Viscosity`]): a pair pays one predicted match per family that is on and
+/// one test per family that is off. Body forces are per-particle terms, whose
+/// `Option` is tested once per particle, not per pair.
 pub type StandardTerms<D> = (
-    Option<Continuity>,
+    Continuity,
     PressureGradient,
-    Option<ArtificialViscosity>,
-    Option<MorrisViscosity>,
+    Option<slots::Viscosity>,
     Option<Gravity<D>>,
     Option<CentralForce<D>>,
 );
@@ -56,25 +59,26 @@ pub fn standard_terms<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> StandardTer
         }),
         _ => None,
     });
+    let av = scheme
+        .artificial_viscosity
+        .as_ref()
+        .filter(|a| a.alpha > 0.0)
+        .map(|a| ArtificialViscosity {
+            alpha: a.alpha,
+            h,
+            eos,
+        });
+    let laminar = (scene.fluid.viscosity > 0.0).then_some(MorrisViscosity {
+        nu: scene.fluid.viscosity,
+        h,
+        k_nu: scheme.time_step.k_nu,
+    });
     (
-        Some(Continuity),
+        Continuity,
         PressureGradient {
             form: scheme.pressure_gradient,
         },
-        scheme
-            .artificial_viscosity
-            .as_ref()
-            .filter(|a| a.alpha > 0.0)
-            .map(|a| ArtificialViscosity {
-                alpha: a.alpha,
-                h,
-                eos,
-            }),
-        (scene.fluid.viscosity > 0.0).then_some(MorrisViscosity {
-            nu: scene.fluid.viscosity,
-            h,
-            k_nu: scheme.time_step.k_nu,
-        }),
+        slots::Viscosity::from_parts(av, laminar),
         scene
             .body_forces
             .iter()
