@@ -11,6 +11,9 @@ fn default_k_a() -> f64 {
 fn default_k_nu() -> f64 {
     0.125
 }
+fn default_k_alpha() -> f64 {
+    1.0
+}
 fn default_skin() -> f64 {
     0.3
 }
@@ -65,6 +68,9 @@ pub struct TimeStepSpec {
     /// K_ν of Δt_v = K_ν h²/ν for the laminar viscosity.
     #[serde(default = "default_k_nu")]
     pub k_nu: f64,
+    /// K_α of Δt_v = (K_α/α) h/c0 for the artificial viscosity (the seed: K_α = 1).
+    #[serde(default = "default_k_alpha")]
+    pub k_alpha: f64,
     /// A fixed time step instead of the adaptive one.
     #[serde(default)]
     pub fixed: Option<f64>,
@@ -76,6 +82,7 @@ impl Default for TimeStepSpec {
             courant: None,
             k_a: default_k_a(),
             k_nu: default_k_nu(),
+            k_alpha: default_k_alpha(),
             fixed: None,
         }
     }

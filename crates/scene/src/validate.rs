@@ -292,6 +292,7 @@ pub fn validate(
     }
     s.positive(scheme.time_step.k_a, "time_step.k_a", "coefficient");
     s.positive(scheme.time_step.k_nu, "time_step.k_nu", "coefficient");
+    s.positive(scheme.time_step.k_alpha, "time_step.k_alpha", "coefficient");
     if let Some(f) = scheme.time_step.fixed {
         s.positive(f, "time_step.fixed", "time step");
     }

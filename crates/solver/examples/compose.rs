@@ -66,11 +66,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         PressureGradient {
             form: PressureForm::Sum,
         },
-        ArtificialViscosity {
-            alpha: 0.05,
-            h,
-            eos,
-        },
+        ArtificialViscosity::new(0.05, h, eos),
         Gravity::<D2> {
             g: DVec2::new(0.0, -9.81),
         },

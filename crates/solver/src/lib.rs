@@ -67,6 +67,7 @@ pub fn standard_terms<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> StandardTer
             alpha: a.alpha,
             h,
             eos,
+            k_alpha: scheme.time_step.k_alpha,
         });
     let laminar = (scene.fluid.viscosity > 0.0).then_some(MorrisViscosity {
         nu: scene.fluid.viscosity,

@@ -100,11 +100,7 @@ fn all_terms(form: PressureForm) -> impl Term<D2> {
     (
         Continuity,
         PressureGradient { form },
-        ArtificialViscosity {
-            alpha: 0.1,
-            h: H,
-            eos: eos(),
-        },
+        ArtificialViscosity::new(0.1, H, eos()),
         MorrisViscosity {
             nu: 1e-2,
             h: H,
@@ -128,7 +124,7 @@ proptest! {
 
     #[test]
     fn angular_momentum_is_conserved_by_central_terms(j in jitters(16)) {
-        let terms = (PressureGradient::default(), ArtificialViscosity { alpha: 0.1, h: H, eos: eos() });
+        let terms = (PressureGradient::default(), ArtificialViscosity::new(0.1, H, eos()));
         let set = particles(j, 16);
         let (f, x, _, _) = rates(set, terms, false);
         let torque: f64 = f.iter().zip(&x).map(|(fi, xi)| xi.perp_dot(*fi)).sum();

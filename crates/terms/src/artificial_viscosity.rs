@@ -6,7 +6,7 @@
 //!
 //! with u_ij = u_i − u_j, c̄_ij and ρ̄_ij the pair means of sound speed and density.
 //! Wall neighbours enter with their ghost velocity (Adami et al. 2012).
-//! Time-step bound (the seed): Δt_v = (1/α) h/c0.
+//! Time-step bound (the seed): Δt_v = (K_α/α) h/c0 with K_α = 1.
 //! References: J. J. Monaghan & R. A. Gingold, "Shock simulation by the particle
 //! method SPH", J. Comput. Phys. 52 (1983) 374–389; J. J. Monaghan, Annu. Rev.
 //! Astron. Astrophys. 30 (1992) 543–574.
@@ -25,6 +25,20 @@ pub struct ArtificialViscosity {
     pub h: f64,
     /// Equation of state (sound speeds).
     pub eos: Eos,
+    /// K_α of the time-step bound Δt_v = (K_α/α) h/c0.
+    pub k_alpha: f64,
+}
+
+impl ArtificialViscosity {
+    /// Coefficient α for smoothing length h, with the seed's time-step coefficient K_α = 1.
+    pub fn new(alpha: f64, h: f64, eos: Eos) -> Self {
+        ArtificialViscosity {
+            alpha,
+            h,
+            eos,
+            k_alpha: 1.0,
+        }
+    }
 }
 
 impl<D: Dim> Term<D> for ArtificialViscosity {
@@ -44,7 +58,7 @@ impl<D: Dim> Term<D> for ArtificialViscosity {
         acc.du -= g.grad_w * (f.m[j] * pi_ij);
     }
     fn dt_bound(&self) -> Option<f64> {
-        (self.alpha > 0.0).then(|| self.h / (self.alpha * self.eos.c0()))
+        (self.alpha > 0.0).then(|| self.k_alpha * self.h / (self.alpha * self.eos.c0()))
     }
     fn info(&self) -> Vec<TermInfo> {
         vec![TermInfo::new("artificial-viscosity").num("alpha", self.alpha)]

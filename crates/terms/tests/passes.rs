@@ -157,3 +157,72 @@ fn wall_extrapolation_reproduces_hydrostatic_pressure() {
         }
     }
 }
+
+#[test]
+fn ghost_velocity_is_no_slip_or_free_slip() {
+    let dx = 0.02;
+    let eos = Eos::Linear(LinearEos {
+        rho0: 1000.0,
+        c0: 20.0,
+        background: 0.0,
+    });
+    let mut s = Set {
+        x: vec![],
+        u: vec![],
+        rho: vec![],
+        p: vec![],
+        m: vec![],
+        kind: vec![],
+    };
+    for j in -3..10 {
+        for i in 0..30 {
+            let fluid = j >= 0;
+            s.x.push(DVec2::new((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx));
+            s.u.push(if fluid {
+                DVec2::new(1.5, 0.0)
+            } else {
+                DVec2::ZERO
+            });
+            s.rho.push(1000.0);
+            s.p.push(0.0);
+            s.m.push(1000.0 * dx * dx);
+            s.kind.push(if fluid { Kind::Fluid } else { Kind::Wall });
+        }
+    }
+    let k = WendlandC2::new(1.5 * dx, 2);
+    let grid = Grid::new(
+        2,
+        [0.0, -0.1, 0.0],
+        [0.6, 0.3, 0.0],
+        [true, false, false],
+        k.radius(),
+    )
+    .unwrap();
+    let mut cl = CellList::<D2>::new(grid, k.radius(), 0.0);
+    cl.build(&s.x);
+    let aux = Aux::default();
+    for (slip, expect) in [(WallSlip::NoSlip, -1.5), (WallSlip::FreeSlip, 1.5)] {
+        let pass = AdamiWall::<D2> {
+            slip,
+            eos,
+            gravity: DVec2::ZERO,
+            central: None,
+        };
+        let mut out = vec![WallState::<D2>::default(); s.x.len()];
+        cl.run_pass(
+            &k,
+            &fields(&s, &aux, &mut Derived::default()),
+            &pass,
+            &mut out,
+        );
+        for i in 0..s.x.len() {
+            if s.kind[i] == Kind::Wall && s.x[i].y > -2.0 * dx {
+                assert!(
+                    (out[i].u_ghost - DVec2::new(expect, 0.0)).length() < 1e-12,
+                    "{slip:?}: {:?}",
+                    out[i].u_ghost
+                );
+            }
+        }
+    }
+}
