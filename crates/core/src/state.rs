@@ -152,39 +152,6 @@ impl<D: Dim> State<D> {
         }
     }
 
-    /// `self = base + dt * r` for every particle whose `advance` flag is set;
-    /// other particles are copied from `base`. Only the fields flagged in
-    /// `ev` (and always x and u) change.
-    pub fn set_axpy(
-        &mut self,
-        base: &State<D>,
-        r: &[Rates<D>],
-        dt: f64,
-        ev: Evolved,
-        advance: &[bool],
-    ) {
-        self.par_chunks_mut().for_each(|(o, s)| {
-            for k in 0..s.x.len() {
-                let i = o + k;
-                if !advance[i] {
-                    continue;
-                }
-                let ri = &r[i];
-                s.x[k] = base.x[i] + ri.dx * dt;
-                s.u[k] = base.u[i] + ri.du * dt;
-                if ev.rho {
-                    s.rho[k] = base.rho[i] + ri.drho * dt;
-                }
-                if ev.p {
-                    s.p[k] = base.p[i] + ri.dp * dt;
-                }
-                if ev.m {
-                    s.m[k] = base.m[i] + ri.dm * dt;
-                }
-            }
-        });
-    }
-
     /// Applies the permutation `order` (new index k holds old particle `order[k]`),
     /// using `scratch` as buffer so that no allocation happens once it has the right size.
     pub fn permute(&mut self, order: &[u32], scratch: &mut State<D>) {
@@ -218,36 +185,22 @@ mod tests {
     use glam::DVec2;
 
     #[test]
-    fn axpy_respects_flags() {
+    fn permutation_moves_every_field() {
         let mut s = State::<D2>::default();
         for i in 0..3000 {
-            s.push(DVec2::splat(i as f64), DVec2::ZERO, 1.0, 2.0, 3.0);
+            s.push(
+                DVec2::splat(i as f64),
+                DVec2::X * i as f64,
+                i as f64,
+                2.0 * i as f64,
+                3.0,
+            );
         }
-        let base = s.clone();
-        let r = vec![
-            Rates::<D2> {
-                dx: DVec2::ONE,
-                du: DVec2::X,
-                drho: 1.0,
-                dp: 1.0,
-                dm: 1.0
-            };
-            3000
-        ];
-        let adv: Vec<bool> = (0..3000).map(|i| i % 2 == 0).collect();
-        let ev = Evolved {
-            rho: true,
-            p: false,
-            m: false,
-        };
-        s.set_axpy(&base, &r, 0.5, ev, &adv);
-        assert_eq!(s.x[2], DVec2::splat(2.5));
-        assert_eq!(s.x[1], DVec2::splat(1.0));
-        assert_eq!(s.rho[2], 1.5);
-        assert_eq!(s.p[2], 2.0);
         let order: Vec<u32> = (0..3000u32).rev().collect();
         let mut scratch = State::default();
         s.permute(&order, &mut scratch);
         assert_eq!(s.x[0], DVec2::splat(2999.0));
+        assert_eq!(s.u[1], DVec2::X * 2998.0);
+        assert_eq!((s.rho[2], s.p[2]), (2997.0, 2.0 * 2997.0));
     }
 }

@@ -42,6 +42,28 @@ pub type StandardTerms<D> = (
     Option<CentralForce<D>>,
 );
 
+/// Calls `$f::<D, K, ...>(args)` with the dimension and kernel of a scene: the one
+/// place where run-time choices become monomorphised pair loops.
+macro_rules! dispatch {
+    ($scene:expr, $scheme:expr, $f:ident, ($($a:expr),*) $(, $extra:ty)*) => {{
+        macro_rules! with_kernel {
+            ($d:ty) => {
+                match $scheme.kernel {
+                    KernelKind::WendlandC2 => $f::<$d, WendlandC2 $(, $extra)*>($($a),*),
+                    KernelKind::WendlandC4 => $f::<$d, WendlandC4 $(, $extra)*>($($a),*),
+                    KernelKind::CubicSpline => $f::<$d, CubicSpline $(, $extra)*>($($a),*),
+                    KernelKind::QuinticSpline => $f::<$d, QuinticSpline $(, $extra)*>($($a),*),
+                }
+            };
+        }
+        match $scene.dimension {
+            2 => with_kernel!(D2),
+            3 => with_kernel!(D3),
+            d => Err(format!("dimension {d} is not supported")),
+        }
+    }};
+}
+
 /// Smoothing length of a scene.
 pub fn smoothing_length(scene: &Scene) -> f64 {
     scene.h_over_dx * scene.dx
@@ -200,23 +222,7 @@ pub fn run_scene<O>(
 where
     O: Observer<D2> + Observer<D3>,
 {
-    macro_rules! go {
-        ($d:ty) => {
-            match scheme.kernel {
-                KernelKind::WendlandC2 => run_with::<$d, WendlandC2, O>(scene, scheme, stop, obs),
-                KernelKind::WendlandC4 => run_with::<$d, WendlandC4, O>(scene, scheme, stop, obs),
-                KernelKind::CubicSpline => run_with::<$d, CubicSpline, O>(scene, scheme, stop, obs),
-                KernelKind::QuinticSpline => {
-                    run_with::<$d, QuinticSpline, O>(scene, scheme, stop, obs)
-                }
-            }
-        };
-    }
-    match scene.dimension {
-        2 => go!(D2),
-        3 => go!(D3),
-        d => Err(format!("dimension {d} is not supported")),
-    }
+    dispatch!(scene, scheme, run_with, (scene, scheme, stop, obs), O)
 }
 
 /// Builds the preset simulation of a scene for a fixed dimension and kernel.
@@ -339,29 +345,12 @@ pub fn bench_scene(
     steps: usize,
     threads: &[usize],
 ) -> Result<Vec<(usize, BenchResult)>, String> {
-    macro_rules! go {
-        ($d:ty) => {
-            match scheme.kernel {
-                KernelKind::WendlandC2 => {
-                    bench_with::<$d, WendlandC2>(scene, scheme, warmup, steps, threads)
-                }
-                KernelKind::WendlandC4 => {
-                    bench_with::<$d, WendlandC4>(scene, scheme, warmup, steps, threads)
-                }
-                KernelKind::CubicSpline => {
-                    bench_with::<$d, CubicSpline>(scene, scheme, warmup, steps, threads)
-                }
-                KernelKind::QuinticSpline => {
-                    bench_with::<$d, QuinticSpline>(scene, scheme, warmup, steps, threads)
-                }
-            }
-        };
-    }
-    match scene.dimension {
-        2 => go!(D2),
-        3 => go!(D3),
-        d => Err(format!("dimension {d} is not supported")),
-    }
+    dispatch!(
+        scene,
+        scheme,
+        bench_with,
+        (scene, scheme, warmup, steps, threads)
+    )
 }
 
 fn bench_with<D: Dim, K: Kernel>(
