@@ -13,6 +13,6 @@ pub use eos::{Eos, EquationOfState, LinearEos, TaitEos};
 pub use state::{permute_vec, Evolved, Kind, Rates, State};
 pub use system::{Parts, System};
 pub use term::{
-    Aux, Derived, EvalMode, Fields, Needs, PairGeom, PairPass, Param, RatePair, RhsPass, Term,
-    TermClass, TermInfo,
+    Aux, Derived, EvalMode, Fields, Needs, PairGeom, PairPass, Param, RatePair, RhsPass,
+    ShapeVisitor, Shaped, Term, TermClass, TermInfo,
 };

@@ -407,6 +407,7 @@ fn min_bound(a: Option<f64>, b: Option<f64>) -> Option<f64> {
 
 macro_rules! tuple_term {
     ($($name:ident $idx:tt),+) => {
+        impl<D: Dim, $($name: Term<D>),+> Shaped<D> for ($($name,)+) {}
         impl<D: Dim, $($name: Term<D>),+> Term<D> for ($($name,)+) {
             fn needs(&self) -> Needs {
                 Needs::NONE$(.union(self.$idx.needs()))+
@@ -456,6 +457,29 @@ tuple_term!(A 0, B 1, C 2, E 3, F 4, G 5, H 6);
 tuple_term!(A 0, B 1, C 2, E 3, F 4, G 5, H 6, I 7);
 tuple_term!(A 0, B 1, C 2, E 3, F 4, G 5, H 6, I 7, J 8);
 tuple_term!(A 0, B 1, C 2, E 3, F 4, G 5, H 6, I 7, J 8, K 9);
+
+/// Receives a term set as the concrete type of its active terms (see [`Shaped`]).
+pub trait ShapeVisitor<D: Dim> {
+    /// Result.
+    type Out;
+    /// Called once with the active terms.
+    fn visit<T: Term<D>>(self, terms: &T) -> Self::Out;
+}
+
+/// A term set that can present its active terms as a concrete type, so that the
+/// fused pair loop is compiled for exactly the terms that are on: a switched-off
+/// slot is absent from the loop, not tested in it. Tuples present themselves as
+/// they are (the default); run-time preset sets override this to drop their `None`
+/// slots.
+pub trait Shaped<D: Dim>: Term<D> {
+    /// Calls `v` with the active terms.
+    fn with_shape<V: ShapeVisitor<D>>(&self, v: V) -> V::Out
+    where
+        Self: Sized,
+    {
+        v.visit(self)
+    }
+}
 
 /// A generic pair pass: the unit the solver's single neighbour loop executes.
 /// Pre-passes (wall extrapolation, renormalised gradients, shifting, density

@@ -5,14 +5,14 @@
 //!
 //! `cargo bench -p sph-solver --bench switched_off`
 
-use sph_core::{System, Term, D2};
+use sph_core::{Shaped, System, D2};
 use sph_integrators::{Integrator, IntegratorKind};
 use sph_kernels::{Kernel, WendlandC2};
 use sph_solver::{setup, sim_config, standard_terms, Simulation};
 use sph_terms::{CentralForce, Continuity, Gravity, MorrisViscosity};
 use std::time::Instant;
 
-fn time<T: Term<D2>>(sim: &mut Simulation<D2, WendlandC2, T>, steps: usize) -> f64 {
+fn time<T: Shaped<D2>>(sim: &mut Simulation<D2, WendlandC2, T>, steps: usize) -> f64 {
     let mut int = Integrator::new(IntegratorKind::Symplectic);
     let t0 = Instant::now();
     for _ in 0..steps {
@@ -39,17 +39,17 @@ fn main() {
     .unwrap();
     let h = scene.h_over_dx * scene.dx;
     let preset = standard_terms::<D2>(&scene, &scheme);
-    assert!(preset.4.is_none(), "the central-force slot is off");
-    let Some(sph_solver::slots::Viscosity::Artificial(av)) = preset.2 else {
+    assert!(preset.central.is_none(), "the central-force slot is off");
+    let Some(sph_solver::slots::Viscosity::Artificial(av)) = preset.viscosity else {
         panic!("the viscosity slot holds artificial viscosity only (laminar off)")
     };
     let g = Gravity::<D2> {
         g: setup::gravity_of::<D2>(&scene),
     };
-    let bare = (Continuity, preset.1, av, g);
+    let bare = (Continuity, preset.pressure, av, g);
     // The same active terms plus two switched-off terms as `None`.
     let off: (Option<MorrisViscosity>, Option<CentralForce<D2>>) = (None, None);
-    let with_off = (Continuity, preset.1, av, g, off.0, off.1);
+    let with_off = (Continuity, preset.pressure, av, g, off.0, off.1);
     let k = WendlandC2::new(h, 2);
     let parts = setup::particles::<D2>(&scene, &scheme);
     let mut a = Simulation::new(parts.clone(), k, preset, sim_config(&scene, &scheme)).unwrap();
@@ -87,7 +87,7 @@ fn main() {
         mc / mb
     );
     println!(
-        "preset (enum slots, two terms off):   {:.3} ms/step  ratio {:.3}",
+        "preset (shaped: active slots only):   {:.3} ms/step  ratio {:.3}",
         1e3 * ma,
         ma / mb
     );

@@ -19,7 +19,7 @@ pub use runner::{run, Observer, Outcome, RunSettings, Snapshot, Status, TimeStep
 pub use setup::ParticleSet;
 pub use simulation::{SimConfig, Simulation, Timers};
 
-use sph_core::{Dim, Eos, Term, TermInfo, D2, D3};
+use sph_core::{Dim, Eos, Shaped, Term, TermInfo, D2, D3};
 use sph_integrators::Integrator;
 use sph_kernels::{CubicSpline, Kernel, KernelKind, QuinticSpline, WendlandC2, WendlandC4};
 use sph_scene::{BodyForce, Scene, SchemeSpec};
@@ -30,17 +30,7 @@ use sph_terms::{
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
-/// The term set the scheme presets compose. Pair-level families are enum slots
-/// ([`slots::Viscosity`]): a pair pays one predicted match per family that is on and
-/// one test per family that is off. Body forces are per-particle terms, whose
-/// `Option` is tested once per particle, not per pair.
-pub type StandardTerms<D> = (
-    Continuity,
-    PressureGradient,
-    Option<slots::Viscosity>,
-    Option<Gravity<D>>,
-    Option<CentralForce<D>>,
-);
+pub use slots::StandardTerms;
 
 /// Calls `$f::<D, K, ...>(args)` with the dimension and kernel of a scene: the one
 /// place where run-time choices become monomorphised pair loops.
@@ -96,19 +86,19 @@ pub fn standard_terms<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> StandardTer
         h,
         k_nu: scheme.time_step.k_nu,
     });
-    (
-        Continuity,
-        PressureGradient {
+    StandardTerms {
+        continuity: Continuity,
+        pressure: PressureGradient {
             form: scheme.pressure_gradient,
         },
-        slots::Viscosity::from_parts(av, laminar),
-        scene
+        viscosity: slots::Viscosity::from_parts(av, laminar),
+        gravity: scene
             .body_forces
             .iter()
             .any(|b| matches!(b, BodyForce::Gravity(_)))
             .then_some(Gravity { g }),
         central,
-    )
+    }
 }
 
 /// Closure, walls and domain of a scene.
@@ -245,7 +235,7 @@ pub fn build<D: Dim, K: Kernel>(
 }
 
 /// Describes the composition of a simulation.
-pub fn resolve<D: Dim, K: Kernel, T: Term<D>>(
+pub fn resolve<D: Dim, K: Kernel, T: Shaped<D>>(
     scene: &Scene,
     scheme: &SchemeSpec,
     sim: &Simulation<D, K, T>,

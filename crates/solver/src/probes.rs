@@ -2,7 +2,7 @@
 //! water heights.
 
 use crate::simulation::Simulation;
-use sph_core::{Dim, Kind, System, Term, Vector};
+use sph_core::{Dim, Kind, Shaped, System, Vector};
 use sph_kernels::Kernel;
 use sph_scene::{BodyForce, Probe, Scene};
 
@@ -88,7 +88,7 @@ pub struct Diagnostics {
     pub probes: Vec<(String, f64)>,
 }
 
-fn energies<D: Dim, K: Kernel, T: Term<D>>(
+fn energies<D: Dim, K: Kernel, T: Shaped<D>>(
     sim: &Simulation<D, K, T>,
     ps: &ProbeSet<D>,
 ) -> (f64, f64, f64) {
@@ -110,7 +110,7 @@ fn energies<D: Dim, K: Kernel, T: Term<D>>(
 }
 
 /// Evaluates every probe and the global quantities.
-pub fn diagnostics<D: Dim, K: Kernel, T: Term<D>>(
+pub fn diagnostics<D: Dim, K: Kernel, T: Shaped<D>>(
     sim: &Simulation<D, K, T>,
     ps: &ProbeSet<D>,
     dt: f64,

@@ -4,7 +4,7 @@
 use crate::probes::{diagnostics, Diagnostics, ProbeSet};
 use crate::simulation::Simulation;
 use rayon::prelude::*;
-use sph_core::{Dim, Kind, State, System, Term, Vector};
+use sph_core::{Dim, Kind, Shaped, State, System, Vector};
 use sph_integrators::Integrator;
 use sph_kernels::Kernel;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -102,7 +102,7 @@ pub struct Outcome {
 
 /// First fluid particle with a non-finite field, an out-of-band density or a
 /// position outside the domain: (index, description).
-fn first_bad<D: Dim, K: Kernel, T: Term<D>>(
+fn first_bad<D: Dim, K: Kernel, T: Shaped<D>>(
     sim: &Simulation<D, K, T>,
     rho0: f64,
     band: f64,
@@ -137,7 +137,7 @@ fn first_bad<D: Dim, K: Kernel, T: Term<D>>(
 }
 
 /// Runs `sim` from its current time to `settings.t_end`.
-pub fn run<D: Dim, K: Kernel, T: Term<D>, O: Observer<D>>(
+pub fn run<D: Dim, K: Kernel, T: Shaped<D>, O: Observer<D>>(
     sim: &mut Simulation<D, K, T>,
     integrator: &mut Integrator<D>,
     probes: &ProbeSet<D>,
@@ -219,7 +219,10 @@ pub fn run<D: Dim, K: Kernel, T: Term<D>, O: Observer<D>>(
 }
 
 /// Δt = min(K_c h/c0, K_a min √(h/|a|), term bounds), or the fixed step.
-pub fn time_step<D: Dim, K: Kernel, T: Term<D>>(sim: &Simulation<D, K, T>, s: &RunSettings) -> f64 {
+pub fn time_step<D: Dim, K: Kernel, T: Shaped<D>>(
+    sim: &Simulation<D, K, T>,
+    s: &RunSettings,
+) -> f64 {
     if let Some(f) = s.time_step.fixed {
         return f;
     }
@@ -234,7 +237,7 @@ pub fn time_step<D: Dim, K: Kernel, T: Term<D>>(sim: &Simulation<D, K, T>, s: &R
     dt
 }
 
-fn total_mass<D: Dim, K: Kernel, T: Term<D>>(sim: &Simulation<D, K, T>) -> f64 {
+fn total_mass<D: Dim, K: Kernel, T: Shaped<D>>(sim: &Simulation<D, K, T>) -> f64 {
     sim.state
         .m
         .iter()
@@ -244,7 +247,7 @@ fn total_mass<D: Dim, K: Kernel, T: Term<D>>(sim: &Simulation<D, K, T>) -> f64 {
         .sum()
 }
 
-fn snapshot<D: Dim, K: Kernel, T: Term<D>>(sim: &Simulation<D, K, T>) -> Snapshot<'_, D> {
+fn snapshot<D: Dim, K: Kernel, T: Shaped<D>>(sim: &Simulation<D, K, T>) -> Snapshot<'_, D> {
     Snapshot {
         state: &sim.state,
         kind: &sim.kind,

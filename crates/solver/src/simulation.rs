@@ -4,7 +4,7 @@ use crate::setup::ParticleSet;
 use rayon::prelude::*;
 use sph_core::{
     permute_vec, Aux, Derived, Dim, Eos, EquationOfState, EvalMode, Evolved, Fields, Kind, Needs,
-    Parts, RatePair, RhsPass, State, System, Term, Vector,
+    Parts, RatePair, RhsPass, ShapeVisitor, Shaped, State, System, Term, Vector,
 };
 use sph_kernels::Kernel;
 use sph_neighbours::{BuildError, CellList, Grid};
@@ -80,7 +80,7 @@ pub struct Simulation<D: Dim, K: Kernel, T: Term<D>> {
     scratch_rates: Vec<RatePair<D>>,
 }
 
-impl<D: Dim, K: Kernel, T: Term<D>> Simulation<D, K, T> {
+impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
     /// Assembles a simulation from particles, a kernel and terms.
     pub fn new(
         set: ParticleSet<D>,
@@ -283,7 +283,7 @@ impl<D: Dim, K: Kernel, T: Term<D>> Simulation<D, K, T> {
     }
 }
 
-impl<D: Dim, K: Kernel, T: Term<D>> System<D> for Simulation<D, K, T> {
+impl<D: Dim, K: Kernel, T: Shaped<D>> System<D> for Simulation<D, K, T> {
     fn evaluate(&mut self, mode: EvalMode) {
         if self.cells.needs_rebuild(&self.state.x) {
             // Mid-step rebuild: no reordering (the integrator holds per-particle buffers).
@@ -303,20 +303,13 @@ impl<D: Dim, K: Kernel, T: Term<D>> System<D> for Simulation<D, K, T> {
         self.renormalisation_pass();
         let t0 = Instant::now();
         let mut rates = std::mem::take(&mut self.rates);
-        let (k, f, t) = (&self.kernel, self.fields(), &self.terms);
-        match mode {
-            EvalMode::Combined => {
-                self.cells
-                    .run_pass(k, &f, &RhsPass::<D, T, 0>::new(t), &mut rates)
-            }
-            EvalMode::Split => self
-                .cells
-                .run_pass(k, &f, &RhsPass::<D, T, 1>::new(t), &mut rates),
-            EvalMode::StandardOnly => {
-                self.cells
-                    .run_pass(k, &f, &RhsPass::<D, T, 2>::new(t), &mut rates)
-            }
-        }
+        self.terms.with_shape(RhsVisitor {
+            cells: &self.cells,
+            kernel: &self.kernel,
+            f: self.fields(),
+            mode,
+            rates: &mut rates,
+        });
         self.rates = rates;
         self.timers.pairs += t0.elapsed();
         self.evaluations += 1;
@@ -369,5 +362,26 @@ impl<D: Dim, K: Kernel, T: Term<D>> System<D> for Simulation<D, K, T> {
 
     fn set_time(&mut self, t: f64) {
         self.t = t;
+    }
+}
+
+/// Runs the fused pair pass for the concrete type of the active terms.
+struct RhsVisitor<'a, D: Dim, K: Kernel> {
+    cells: &'a CellList<D>,
+    kernel: &'a K,
+    f: Fields<'a, D>,
+    mode: EvalMode,
+    rates: &'a mut [RatePair<D>],
+}
+
+impl<D: Dim, K: Kernel> ShapeVisitor<D> for RhsVisitor<'_, D, K> {
+    type Out = ();
+    fn visit<T: Term<D>>(self, t: &T) {
+        let (c, k, f, r) = (self.cells, self.kernel, &self.f, self.rates);
+        match self.mode {
+            EvalMode::Combined => c.run_pass(k, f, &RhsPass::<D, T, 0>::new(t), r),
+            EvalMode::Split => c.run_pass(k, f, &RhsPass::<D, T, 1>::new(t), r),
+            EvalMode::StandardOnly => c.run_pass(k, f, &RhsPass::<D, T, 2>::new(t), r),
+        }
     }
 }

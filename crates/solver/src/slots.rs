@@ -1,8 +1,13 @@
-//! Run-time slots of the preset term set: one enum per family, so that a pair pays
-//! one predicted match per family, and a family that is off pays one test of `None`.
+//! The preset term set: slots switched on or off per run. Through [`Shaped`] the
+//! fused pair loop is compiled for the active slots only (one instantiation per
+//! shape of the viscosity slot), so a switched-off slot costs nothing in the loop.
 
-use sph_core::{Dim, EvalMode, Fields, PairGeom, Rates, Term, TermClass, TermInfo};
+use sph_core::{
+    Dim, EvalMode, Evolved, Fields, Needs, PairGeom, Rates, ShapeVisitor, Shaped, Term, TermClass,
+    TermInfo,
+};
 use sph_terms::{ArtificialViscosity, MorrisViscosity};
+use sph_terms::{CentralForce, Continuity, Gravity, PressureGradient};
 
 /// The momentum-diffusion family: artificial and/or laminar viscosity.
 #[derive(Copy, Clone, Debug)]
@@ -90,6 +95,96 @@ impl<D: Dim> Term<D> for Viscosity {
                 v.extend(Term::<D>::info(l));
                 v
             }
+        }
+    }
+}
+
+/// The term set of the scheme presets.
+#[derive(Copy, Clone, Debug)]
+pub struct StandardTerms<D: Dim> {
+    /// Continuity equation.
+    pub continuity: Continuity,
+    /// Pressure gradient.
+    pub pressure: PressureGradient,
+    /// Artificial and/or laminar viscosity.
+    pub viscosity: Option<Viscosity>,
+    /// Gravity.
+    pub gravity: Option<Gravity<D>>,
+    /// Central force.
+    pub central: Option<CentralForce<D>>,
+}
+
+impl<D: Dim> StandardTerms<D> {
+    /// The slots as a tuple (the composition every method delegates to).
+    #[allow(clippy::type_complexity)]
+    fn tuple(
+        &self,
+    ) -> (
+        Continuity,
+        PressureGradient,
+        Option<Viscosity>,
+        Option<Gravity<D>>,
+        Option<CentralForce<D>>,
+    ) {
+        (
+            self.continuity,
+            self.pressure,
+            self.viscosity,
+            self.gravity,
+            self.central,
+        )
+    }
+}
+
+impl<D: Dim> Term<D> for StandardTerms<D> {
+    fn needs(&self) -> Needs {
+        self.tuple().needs()
+    }
+    fn evolves(&self) -> Evolved {
+        self.tuple().evolves()
+    }
+    fn pair(&self, f: &Fields<'_, D>, g: &PairGeom<D>, acc: &mut Rates<D>) {
+        self.tuple().pair(f, g, acc)
+    }
+    fn particle(&self, f: &Fields<'_, D>, i: usize, acc: &mut Rates<D>) {
+        self.tuple().particle(f, i, acc)
+    }
+    fn dt_bound(&self) -> Option<f64> {
+        self.tuple().dt_bound()
+    }
+    fn info(&self) -> Vec<TermInfo> {
+        self.tuple().info()
+    }
+    fn pair_mode(
+        &self,
+        mode: EvalMode,
+        f: &Fields<'_, D>,
+        g: &PairGeom<D>,
+        q: &mut Rates<D>,
+        d: &mut Rates<D>,
+    ) {
+        self.tuple().pair_mode(mode, f, g, q, d)
+    }
+    fn particle_mode(
+        &self,
+        mode: EvalMode,
+        f: &Fields<'_, D>,
+        i: usize,
+        q: &mut Rates<D>,
+        d: &mut Rates<D>,
+    ) {
+        self.tuple().particle_mode(mode, f, i, q, d)
+    }
+}
+
+impl<D: Dim> Shaped<D> for StandardTerms<D> {
+    fn with_shape<V: ShapeVisitor<D>>(&self, v: V) -> V::Out {
+        let (c, p, g, cf) = (self.continuity, self.pressure, self.gravity, self.central);
+        match self.viscosity {
+            None => v.visit(&(c, p, g, cf)),
+            Some(Viscosity::Artificial(a)) => v.visit(&(c, p, a, g, cf)),
+            Some(Viscosity::Laminar(l)) => v.visit(&(c, p, l, g, cf)),
+            Some(Viscosity::Both(a, l)) => v.visit(&(c, p, a, l, g, cf)),
         }
     }
 }

@@ -7,7 +7,7 @@
 
 use glam::DVec2;
 use proptest::prelude::*;
-use sph_core::{Eos, EquationOfState, EvalMode, Kind, LinearEos, System, Term, D2};
+use sph_core::{Eos, EquationOfState, EvalMode, Kind, LinearEos, Shaped, System, D2};
 use sph_integrators::{Integrator, IntegratorKind};
 use sph_kernels::{Kernel, WendlandC2};
 use sph_solver::{ParticleSet, SimConfig, Simulation};
@@ -62,7 +62,7 @@ fn config(periodic: bool) -> SimConfig<D2> {
     }
 }
 
-fn rates<T: Term<D2>>(
+fn rates<T: Shaped<D2>>(
     set: ParticleSet<D2>,
     terms: T,
     periodic: bool,
@@ -96,7 +96,7 @@ fn jitters(n: usize) -> impl Strategy<Value = Vec<(f64, f64, f64, f64, f64)>> {
     )
 }
 
-fn all_terms(form: PressureForm) -> impl Term<D2> {
+fn all_terms(form: PressureForm) -> impl Shaped<D2> {
     (
         Continuity,
         PressureGradient { form },
@@ -152,11 +152,11 @@ fn laminar_viscosity_is_not_central() {
         .collect();
     let (f, x, _, _) = rates(
         particles(j, 16),
-        MorrisViscosity {
+        (MorrisViscosity {
             nu: 1e-2,
             h: H,
             k_nu: 0.125,
-        },
+        },),
         false,
     );
     let torque: f64 = f.iter().zip(&x).map(|(fi, xi)| xi.perp_dot(*fi)).sum();
