@@ -38,6 +38,13 @@ pub struct SchemeSpec {
     /// Monaghan–Gingold artificial viscosity (off when absent).
     #[serde(default)]
     pub artificial_viscosity: Option<ArtificialViscositySpec>,
+    /// The δ-SPH momentum viscosity α h c0 ρ0 Σ π_ij ∇W V_j / ρ_i (off when absent;
+    /// exclusive with `artificial_viscosity`).
+    #[serde(default)]
+    pub delta_sph_viscosity: Option<ArtificialViscositySpec>,
+    /// Diffusion in the continuity equation (off when absent).
+    #[serde(default)]
+    pub density_diffusion: Option<DensityDiffusionSpec>,
     /// Time-step control.
     #[serde(default)]
     pub time_step: TimeStepSpec,
@@ -45,6 +52,31 @@ pub struct SchemeSpec {
     /// list entries cost a distance check, rebuilds a full cell sweep).
     #[serde(default = "default_skin")]
     pub neighbour_skin: f64,
+}
+
+/// Density-diffusion models.
+#[derive(Clone, Debug, Deserialize)]
+pub enum DensityDiffusionSpec {
+    /// Molteni & Colagrossi 2009, D = ξ h c0 Δρ.
+    MolteniColagrossi {
+        /// ξ.
+        xi: f64,
+    },
+    /// Antuono et al. (δ-SPH), with renormalised density gradients.
+    Antuono {
+        /// δ (0.1 is the usual choice).
+        delta: f64,
+    },
+}
+
+impl DensityDiffusionSpec {
+    /// The coefficient (ξ or δ).
+    pub fn coefficient(&self) -> f64 {
+        match self {
+            DensityDiffusionSpec::MolteniColagrossi { xi } => *xi,
+            DensityDiffusionSpec::Antuono { delta } => *delta,
+        }
+    }
 }
 
 /// Artificial viscosity parameters.

@@ -287,6 +287,27 @@ pub fn validate(
             || format!("expected α ≥ 0, found {}", av.alpha),
         );
     }
+    if let Some(av) = &scheme.delta_sph_viscosity {
+        s.check(
+            av.alpha >= 0.0 && av.alpha.is_finite(),
+            "delta_sph_viscosity.alpha",
+            || format!("expected α ≥ 0, found {}", av.alpha),
+        );
+        s.check(
+            scheme.artificial_viscosity.is_none(),
+            "delta_sph_viscosity",
+            || {
+                "choose one numerical viscosity: `artificial_viscosity` or `delta_sph_viscosity`"
+                    .into()
+            },
+        );
+    }
+    if let Some(dd) = &scheme.density_diffusion {
+        let c = dd.coefficient();
+        s.check(c >= 0.0 && c.is_finite(), "density_diffusion", || {
+            format!("expected a coefficient ≥ 0, found {c}")
+        });
+    }
     if let Some(k) = scheme.time_step.courant {
         s.positive(k, "time_step.courant", "coefficient");
     }

@@ -1,7 +1,7 @@
 //! A switched-off term costs nothing measurable: the preset term set (laminar
 //! viscosity and central force switched off, artificial viscosity reached through
 //! its enum slot) against a hand-written tuple of exactly the active terms, on the
-//! same dam break.
+//! same dam break (density diffusion is off too).
 //!
 //! `cargo bench -p sph-solver --bench switched_off`
 
@@ -40,8 +40,12 @@ fn main() {
     let h = scene.h_over_dx * scene.dx;
     let preset = standard_terms::<D2>(&scene, &scheme);
     assert!(preset.central.is_none(), "the central-force slot is off");
-    let Some(sph_solver::slots::Viscosity::Artificial(av)) = preset.viscosity else {
-        panic!("the viscosity slot holds artificial viscosity only (laminar off)")
+    assert!(
+        preset.laminar.is_none() && preset.diffusion.is_none(),
+        "laminar viscosity and diffusion are off"
+    );
+    let Some(sph_solver::slots::NumericalViscosity::MonaghanGingold(av)) = preset.numerical else {
+        panic!("the numerical viscosity is Monaghan–Gingold")
     };
     let g = Gravity::<D2> {
         g: setup::gravity_of::<D2>(&scene),

@@ -20,9 +20,10 @@ pub use setup::ParticleSet;
 pub use simulation::{SimConfig, Simulation, Timers};
 
 use sph_core::{Dim, Eos, Shaped, Term, TermInfo, D2, D3};
+use sph_diffusion::{Antuono, DeltaSphViscosity, MolteniColagrossi};
 use sph_integrators::Integrator;
 use sph_kernels::{CubicSpline, Kernel, KernelKind, QuinticSpline, WendlandC2, WendlandC4};
-use sph_scene::{BodyForce, Scene, SchemeSpec};
+use sph_scene::{BodyForce, DensityDiffusionSpec, Scene, SchemeSpec};
 use sph_terms::{
     AdamiWall, ArtificialViscosity, CentralForce, Continuity, Gravity, MorrisViscosity,
     PressureGradient,
@@ -71,27 +72,60 @@ pub fn standard_terms<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> StandardTer
         }),
         _ => None,
     });
-    let av = scheme
+    let c0 = scene.fluid.sound_speed.c0();
+    let k_alpha = scheme.time_step.k_alpha;
+    let mg = scheme
         .artificial_viscosity
         .as_ref()
         .filter(|a| a.alpha > 0.0)
-        .map(|a| ArtificialViscosity {
-            alpha: a.alpha,
-            h,
-            eos,
-            k_alpha: scheme.time_step.k_alpha,
+        .map(|a| {
+            slots::NumericalViscosity::MonaghanGingold(ArtificialViscosity {
+                alpha: a.alpha,
+                h,
+                eos,
+                k_alpha,
+            })
+        });
+    let dsv = scheme
+        .delta_sph_viscosity
+        .as_ref()
+        .filter(|a| a.alpha > 0.0)
+        .map(|a| {
+            slots::NumericalViscosity::DeltaSph(DeltaSphViscosity {
+                alpha: a.alpha,
+                h,
+                c0,
+                rho0: scene.fluid.rho0,
+                k_alpha,
+            })
         });
     let laminar = (scene.fluid.viscosity > 0.0).then_some(MorrisViscosity {
         nu: scene.fluid.viscosity,
         h,
         k_nu: scheme.time_step.k_nu,
     });
+    let diffusion = scheme
+        .density_diffusion
+        .as_ref()
+        .filter(|d| d.coefficient() > 0.0)
+        .map(|d| match d {
+            DensityDiffusionSpec::MolteniColagrossi { xi } => {
+                slots::DensityDiffusion::Molteni(MolteniColagrossi { xi: *xi, h, c0 })
+            }
+            DensityDiffusionSpec::Antuono { delta } => slots::DensityDiffusion::Antuono(Antuono {
+                delta: *delta,
+                h,
+                c0,
+            }),
+        });
     StandardTerms {
         continuity: Continuity,
         pressure: PressureGradient {
             form: scheme.pressure_gradient,
         },
-        viscosity: slots::Viscosity::from_parts(av, laminar),
+        numerical: mg.or(dsv),
+        laminar,
+        diffusion,
         gravity: scene
             .body_forces
             .iter()

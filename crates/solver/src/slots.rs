@@ -1,103 +1,36 @@
 //! The preset term set: slots switched on or off per run. Through [`Shaped`] the
 //! fused pair loop is compiled for the active slots only (one instantiation per
-//! shape of the viscosity slot), so a switched-off slot costs nothing in the loop.
+//! on/off shape), so a switched-off slot costs nothing in the loop; within a slot
+//! that is on, an enum selects the model.
 
 use sph_core::{
-    Dim, EvalMode, Evolved, Fields, Needs, PairGeom, Rates, ShapeVisitor, Shaped, Term, TermClass,
+    enum_term, Dim, EvalMode, Evolved, Fields, Needs, PairGeom, Rates, ShapeVisitor, Shaped, Term,
     TermInfo,
 };
-use sph_terms::{ArtificialViscosity, MorrisViscosity};
-use sph_terms::{CentralForce, Continuity, Gravity, PressureGradient};
+use sph_diffusion::{Antuono, DeltaSphViscosity, MolteniColagrossi};
+use sph_terms::{
+    ArtificialViscosity, CentralForce, Continuity, Gravity, MorrisViscosity, PressureGradient,
+};
 
-/// The momentum-diffusion family: artificial and/or laminar viscosity.
-#[derive(Copy, Clone, Debug)]
-pub enum Viscosity {
-    /// Monaghan–Gingold artificial viscosity only.
-    Artificial(ArtificialViscosity),
-    /// Morris et al. laminar viscosity only.
-    Laminar(MorrisViscosity),
-    /// Both.
-    Both(ArtificialViscosity, MorrisViscosity),
-}
+enum_term!(
+    /// Numerical viscosity in the momentum equation.
+    pub NumericalViscosity {
+        /// Monaghan–Gingold (approaching pairs only).
+        MonaghanGingold(ArtificialViscosity),
+        /// The δ-SPH form (every pair).
+        DeltaSph(DeltaSphViscosity),
+    }
+);
 
-impl Viscosity {
-    /// The slot for the given parts (`None` when both are off).
-    pub fn from_parts(
-        av: Option<ArtificialViscosity>,
-        lam: Option<MorrisViscosity>,
-    ) -> Option<Self> {
-        match (av, lam) {
-            (Some(a), Some(l)) => Some(Viscosity::Both(a, l)),
-            (Some(a), None) => Some(Viscosity::Artificial(a)),
-            (None, Some(l)) => Some(Viscosity::Laminar(l)),
-            (None, None) => None,
-        }
+enum_term!(
+    /// Diffusion in the continuity equation.
+    pub DensityDiffusion {
+        /// Molteni & Colagrossi 2009.
+        Molteni(MolteniColagrossi),
+        /// Antuono et al. (δ-SPH).
+        Antuono(Antuono),
     }
-}
-
-impl<D: Dim> Term<D> for Viscosity {
-    /// Each part keeps its own class (artificial viscosity is numerical diffusion,
-    /// frozen in RK4; laminar viscosity is physics): see `pair_mode`.
-    fn class(&self) -> TermClass {
-        match self {
-            Viscosity::Artificial(_) => TermClass::Diffusive,
-            _ => TermClass::Standard,
-        }
-    }
-    #[inline(always)]
-    fn pair_mode(
-        &self,
-        mode: EvalMode,
-        f: &Fields<'_, D>,
-        g: &PairGeom<D>,
-        q: &mut Rates<D>,
-        d: &mut Rates<D>,
-    ) {
-        match self {
-            Viscosity::Artificial(a) => Term::<D>::pair_mode(a, mode, f, g, q, d),
-            Viscosity::Laminar(l) => Term::<D>::pair_mode(l, mode, f, g, q, d),
-            Viscosity::Both(a, l) => {
-                Term::<D>::pair_mode(a, mode, f, g, q, d);
-                Term::<D>::pair_mode(l, mode, f, g, q, d);
-            }
-        }
-    }
-    #[inline(always)]
-    fn pair(&self, f: &Fields<'_, D>, g: &PairGeom<D>, acc: &mut Rates<D>) {
-        match self {
-            Viscosity::Artificial(a) => Term::<D>::pair(a, f, g, acc),
-            Viscosity::Laminar(l) => Term::<D>::pair(l, f, g, acc),
-            Viscosity::Both(a, l) => {
-                Term::<D>::pair(a, f, g, acc);
-                Term::<D>::pair(l, f, g, acc);
-            }
-        }
-    }
-    fn dt_bound(&self) -> Option<f64> {
-        match self {
-            Viscosity::Artificial(a) => Term::<D>::dt_bound(a),
-            Viscosity::Laminar(l) => Term::<D>::dt_bound(l),
-            Viscosity::Both(a, l) => {
-                let (x, y) = (Term::<D>::dt_bound(a), Term::<D>::dt_bound(l));
-                match (x, y) {
-                    (Some(x), Some(y)) => Some(x.min(y)),
-                    (x, y) => x.or(y),
-                }
-            }
-        }
-    }
-    fn info(&self) -> Vec<TermInfo> {
-        match self {
-            Viscosity::Artificial(a) => Term::<D>::info(a),
-            Viscosity::Laminar(l) => Term::<D>::info(l),
-            Viscosity::Both(a, l) => {
-                let mut v = Term::<D>::info(a);
-                v.extend(Term::<D>::info(l));
-                v
-            }
-        }
-    }
-}
+);
 
 /// The term set of the scheme presets.
 #[derive(Copy, Clone, Debug)]
@@ -106,8 +39,12 @@ pub struct StandardTerms<D: Dim> {
     pub continuity: Continuity,
     /// Pressure gradient.
     pub pressure: PressureGradient,
-    /// Artificial and/or laminar viscosity.
-    pub viscosity: Option<Viscosity>,
+    /// Numerical viscosity.
+    pub numerical: Option<NumericalViscosity>,
+    /// Laminar viscosity (when the scene's fluid is viscous).
+    pub laminar: Option<MorrisViscosity>,
+    /// Density diffusion.
+    pub diffusion: Option<DensityDiffusion>,
     /// Gravity.
     pub gravity: Option<Gravity<D>>,
     /// Central force.
@@ -122,14 +59,18 @@ impl<D: Dim> StandardTerms<D> {
     ) -> (
         Continuity,
         PressureGradient,
-        Option<Viscosity>,
+        Option<NumericalViscosity>,
+        Option<MorrisViscosity>,
+        Option<DensityDiffusion>,
         Option<Gravity<D>>,
         Option<CentralForce<D>>,
     ) {
         (
             self.continuity,
             self.pressure,
-            self.viscosity,
+            self.numerical,
+            self.laminar,
+            self.diffusion,
             self.gravity,
             self.central,
         )
@@ -180,11 +121,15 @@ impl<D: Dim> Term<D> for StandardTerms<D> {
 impl<D: Dim> Shaped<D> for StandardTerms<D> {
     fn with_shape<V: ShapeVisitor<D>>(&self, v: V) -> V::Out {
         let (c, p, g, cf) = (self.continuity, self.pressure, self.gravity, self.central);
-        match self.viscosity {
-            None => v.visit(&(c, p, g, cf)),
-            Some(Viscosity::Artificial(a)) => v.visit(&(c, p, a, g, cf)),
-            Some(Viscosity::Laminar(l)) => v.visit(&(c, p, l, g, cf)),
-            Some(Viscosity::Both(a, l)) => v.visit(&(c, p, a, l, g, cf)),
+        match (self.numerical, self.laminar, self.diffusion) {
+            (None, None, None) => v.visit(&(c, p, g, cf)),
+            (Some(a), None, None) => v.visit(&(c, p, a, g, cf)),
+            (None, Some(l), None) => v.visit(&(c, p, l, g, cf)),
+            (Some(a), Some(l), None) => v.visit(&(c, p, a, l, g, cf)),
+            (None, None, Some(d)) => v.visit(&(c, p, d, g, cf)),
+            (Some(a), None, Some(d)) => v.visit(&(c, p, a, d, g, cf)),
+            (None, Some(l), Some(d)) => v.visit(&(c, p, l, d, g, cf)),
+            (Some(a), Some(l), Some(d)) => v.visit(&(c, p, a, l, d, g, cf)),
         }
     }
 }

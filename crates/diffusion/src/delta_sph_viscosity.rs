@@ -1,0 +1,49 @@
+//! Momentum viscosity of the δ-SPH scheme (Antuono et al. 2010):
+//!
+//! du_i/dt += α h c0 (ρ0/ρ_i) Σ_j π_ij ∇_iW_ij V_j,
+//! π_ij = (u_j − u_i) · (r_j − r_i) / |r_j − r_i|²,
+//!
+//! applied to every pair (approaching or not); equivalent to a kinematic
+//! viscosity ν = α h c0 / (2(d + 2)) for a regular distribution. π_ij is
+//! symmetric and ∇_iW_ij antisymmetric, so momentum is conserved. Time-step bound
+//! (the seed): Δt_v = (K_α/α) h/c0.
+//! Reference: M. Antuono, A. Colagrossi, S. Marrone, D. Molteni, "Free-surface flows
+//! solved by means of SPH schemes with numerical diffusive terms", Comput. Phys.
+//! Commun. 181 (2010) 532–549.
+
+use sph_core::{Dim, Fields, PairGeom, Rates, Term, TermClass, TermInfo, Vector};
+
+/// α h c0 ρ0 Σ π_ij ∇W V_j / ρ_i.
+#[derive(Copy, Clone, Debug)]
+pub struct DeltaSphViscosity {
+    /// Dimensionless coefficient α.
+    pub alpha: f64,
+    /// Smoothing length h.
+    pub h: f64,
+    /// Reference sound speed c0.
+    pub c0: f64,
+    /// Reference density ρ0.
+    pub rho0: f64,
+    /// K_α of the time-step bound.
+    pub k_alpha: f64,
+}
+
+impl<D: Dim> Term<D> for DeltaSphViscosity {
+    fn class(&self) -> TermClass {
+        TermClass::Diffusive
+    }
+    #[inline(always)]
+    fn pair(&self, f: &Fields<'_, D>, g: &PairGeom<D>, acc: &mut Rates<D>) {
+        let (i, j) = (g.i, g.j);
+        // (u_j − u_i)·(r_j − r_i) = (u_i − u_j)·r_ij.
+        let pi_ij = (f.u_visc[i] - f.u_visc[j]).dot(g.r_ij) / g.r2;
+        let c = self.alpha * self.h * self.c0 * self.rho0 / f.rho[i];
+        acc.du += g.grad_w * (c * pi_ij * f.vol(j));
+    }
+    fn dt_bound(&self) -> Option<f64> {
+        (self.alpha > 0.0).then(|| self.k_alpha * self.h / (self.alpha * self.c0))
+    }
+    fn info(&self) -> Vec<TermInfo> {
+        vec![TermInfo::new("delta-sph-viscosity").num("alpha", self.alpha)]
+    }
+}
