@@ -3,16 +3,19 @@
 //! physical and numerical model plugs into the fused pair pass.
 
 pub mod dim;
+mod enum_term;
 pub mod eos;
+pub mod rhs;
 pub mod state;
 pub mod system;
 pub mod term;
 
 pub use dim::{Dim, Matrix, Vector, D2, D3};
 pub use eos::{Eos, EquationOfState, LinearEos, TaitEos};
+pub use rhs::{RatePair, RhsPass};
 pub use state::{permute_vec, Evolved, Kind, Rates, State};
 pub use system::{Parts, System};
 pub use term::{
-    Aux, Derived, EvalMode, Fields, Needs, PairGeom, PairPass, Param, RatePair, RhsPass,
-    ShapeVisitor, Shaped, Term, TermClass, TermInfo,
+    Aux, Derived, EvalMode, Fields, Needs, PairGeom, PairPass, Param, ShapeVisitor, Shaped, Term,
+    TermClass, TermInfo,
 };

@@ -1,8 +1,9 @@
 //! The interface between a time integrator and the particle system it advances.
 
 use crate::dim::Dim;
+use crate::rhs::RatePair;
 use crate::state::{Evolved, State};
-use crate::term::{EvalMode, RatePair};
+use crate::term::EvalMode;
 
 /// Mutable access to the state together with read access to the latest rates.
 pub struct Parts<'a, D: Dim> {

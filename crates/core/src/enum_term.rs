@@ -1,0 +1,55 @@
+//! `enum_term!`: an enum of terms that is itself a term.
+
+/// Declares an enum of terms that is itself a term, each method delegating to the
+/// active variant (one predicted `match` per call): how a run-time slot selects one
+/// model of a family.
+///
+/// ```ignore
+/// enum_term!(pub Diffusion { Molteni(MolteniColagrossi), Antuono(Antuono) });
+/// ```
+#[macro_export]
+macro_rules! enum_term {
+    ($(#[$m:meta])* $vis:vis $name:ident { $($(#[$vm:meta])* $var:ident($ty:ty)),+ $(,)? }) => {
+        $(#[$m])*
+        #[derive(Copy, Clone, Debug)]
+        $vis enum $name {
+            $($(#[$vm])* $var($ty)),+
+        }
+        impl<D: $crate::Dim> $crate::Term<D> for $name
+        where
+            $($ty: $crate::Term<D>),+
+        {
+            fn class(&self) -> $crate::TermClass {
+                match self { $($name::$var(t) => $crate::Term::<D>::class(t)),+ }
+            }
+            fn needs(&self) -> $crate::Needs {
+                match self { $($name::$var(t) => $crate::Term::<D>::needs(t)),+ }
+            }
+            fn evolves(&self) -> $crate::Evolved {
+                match self { $($name::$var(t) => $crate::Term::<D>::evolves(t)),+ }
+            }
+            #[inline(always)]
+            fn pair(&self, f: &$crate::Fields<'_, D>, g: &$crate::PairGeom<D>, acc: &mut $crate::Rates<D>) {
+                match self { $($name::$var(t) => $crate::Term::<D>::pair(t, f, g, acc)),+ }
+            }
+            #[inline(always)]
+            fn particle(&self, f: &$crate::Fields<'_, D>, i: usize, acc: &mut $crate::Rates<D>) {
+                match self { $($name::$var(t) => $crate::Term::<D>::particle(t, f, i, acc)),+ }
+            }
+            fn dt_bound(&self) -> Option<f64> {
+                match self { $($name::$var(t) => $crate::Term::<D>::dt_bound(t)),+ }
+            }
+            fn info(&self) -> Vec<$crate::TermInfo> {
+                match self { $($name::$var(t) => $crate::Term::<D>::info(t)),+ }
+            }
+            #[inline(always)]
+            fn pair_mode(&self, mode: $crate::EvalMode, f: &$crate::Fields<'_, D>, g: &$crate::PairGeom<D>, q: &mut $crate::Rates<D>, d: &mut $crate::Rates<D>) {
+                match self { $($name::$var(t) => $crate::Term::<D>::pair_mode(t, mode, f, g, q, d)),+ }
+            }
+            #[inline(always)]
+            fn particle_mode(&self, mode: $crate::EvalMode, f: &$crate::Fields<'_, D>, i: usize, q: &mut $crate::Rates<D>, d: &mut $crate::Rates<D>) {
+                match self { $($name::$var(t) => $crate::Term::<D>::particle_mode(t, mode, f, i, q, d)),+ }
+            }
+        }
+    };
+}

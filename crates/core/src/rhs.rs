@@ -1,0 +1,73 @@
+//! The fused right-hand side: every active term of a set in one [`PairPass`].
+
+use crate::dim::Dim;
+use crate::state::Rates;
+use crate::term::{EvalMode, Fields, PairGeom, PairPass, Term};
+
+/// Rates of Q and D for one particle, as filled by the fused right-hand-side pass.
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
+pub struct RatePair<D: Dim> {
+    /// Standard part Q (or Q + D in [`EvalMode::Combined`]).
+    pub q: Rates<D>,
+    /// Numerical-diffusion part D ([`EvalMode::Split`] only).
+    pub d: Rates<D>,
+}
+
+/// The fused right-hand side of a term set, as a [`PairPass`] over fluid particles.
+/// The evaluation mode is a const parameter (0 combined, 1 split, 2 standard only),
+/// so that routing terms to Q or D costs nothing in the pair loop.
+pub struct RhsPass<'t, D: Dim, T: Term<D>, const MODE: u8> {
+    /// The composed terms.
+    pub terms: &'t T,
+    /// Marker.
+    pub _d: std::marker::PhantomData<D>,
+}
+
+impl<'t, D: Dim, T: Term<D>, const MODE: u8> RhsPass<'t, D, T, MODE> {
+    /// The pass for `terms`.
+    pub fn new(terms: &'t T) -> Self {
+        RhsPass {
+            terms,
+            _d: std::marker::PhantomData,
+        }
+    }
+    /// The mode of this instantiation.
+    pub const MODE_VALUE: EvalMode = match MODE {
+        0 => EvalMode::Combined,
+        1 => EvalMode::Split,
+        _ => EvalMode::StandardOnly,
+    };
+}
+
+impl<'t, D: Dim, T: Term<D>, const MODE: u8> PairPass<D> for RhsPass<'t, D, T, MODE> {
+    type Acc = RatePair<D>;
+    type Out = RatePair<D>;
+    #[inline(always)]
+    fn active(&self, f: &Fields<'_, D>, i: usize) -> bool {
+        f.is_fluid(i)
+    }
+    #[inline(always)]
+    fn init(&self, _f: &Fields<'_, D>, _i: usize) -> RatePair<D> {
+        RatePair::default()
+    }
+    #[inline(always)]
+    fn pair(&self, f: &Fields<'_, D>, g: &PairGeom<D>, acc: &mut RatePair<D>) {
+        self.terms
+            .pair_mode(Self::MODE_VALUE, f, g, &mut acc.q, &mut acc.d);
+    }
+    #[inline(always)]
+    fn finish(&self, f: &Fields<'_, D>, i: usize, mut acc: RatePair<D>, out: &mut RatePair<D>) {
+        self.terms
+            .particle_mode(Self::MODE_VALUE, f, i, &mut acc.q, &mut acc.d);
+        // Advection velocity: dx/dt = u + δu (+ any correction the terms added).
+        acc.q.dx += f.u[i];
+        if let Some(du) = f.aux.delta_u.get(i) {
+            acc.q.dx += *du;
+        }
+        match Self::MODE_VALUE {
+            // Keep the frozen D of the first stage.
+            EvalMode::StandardOnly => out.q = acc.q,
+            _ => *out = acc,
+        }
+    }
+}
