@@ -25,6 +25,9 @@ macro_rules! enum_term {
             fn needs(&self) -> $crate::Needs {
                 match self { $($name::$var(t) => $crate::Term::<D>::needs(t)),+ }
             }
+            fn needs_standard(&self) -> $crate::Needs {
+                match self { $($name::$var(t) => $crate::Term::<D>::needs_standard(t)),+ }
+            }
             fn evolves(&self) -> $crate::Evolved {
                 match self { $($name::$var(t) => $crate::Term::<D>::evolves(t)),+ }
             }

@@ -279,6 +279,15 @@ pub trait Term<D: Dim>: Send + Sync {
     fn needs(&self) -> Needs {
         Needs::NONE
     }
+    /// Pre-pass results needed by the parts evaluated in every stage (class
+    /// `Standard`): in the stages of RK4 where the frozen D is not evaluated, the
+    /// pre-passes only diffusive terms need are skipped.
+    fn needs_standard(&self) -> Needs {
+        match self.class() {
+            TermClass::Standard => self.needs(),
+            TermClass::Diffusive => Needs::NONE,
+        }
+    }
     /// Fields this term makes evolve (continuity: ρ; EDAC: p).
     fn evolves(&self) -> Evolved {
         Evolved::default()
@@ -339,6 +348,9 @@ impl<D: Dim, T: Term<D>> Term<D> for Option<T> {
     }
     fn needs(&self) -> Needs {
         self.as_ref().map_or(Needs::NONE, |t| t.needs())
+    }
+    fn needs_standard(&self) -> Needs {
+        self.as_ref().map_or(Needs::NONE, |t| t.needs_standard())
     }
     fn evolves(&self) -> Evolved {
         self.as_ref().map_or(Evolved::default(), |t| t.evolves())
@@ -411,6 +423,9 @@ macro_rules! tuple_term {
         impl<D: Dim, $($name: Term<D>),+> Term<D> for ($($name,)+) {
             fn needs(&self) -> Needs {
                 Needs::NONE$(.union(self.$idx.needs()))+
+            }
+            fn needs_standard(&self) -> Needs {
+                Needs::NONE$(.union(self.$idx.needs_standard()))+
             }
             fn evolves(&self) -> Evolved {
                 let mut e = Evolved::default();

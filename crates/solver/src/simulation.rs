@@ -71,6 +71,7 @@ pub struct Simulation<D: Dim, K: Kernel, T: Term<D>> {
     wall_out: Vec<WallState<D>>,
     renorm_out: Vec<RenormalisationOut<D>>,
     needs: Needs,
+    needs_standard: Needs,
     evolved: Evolved,
     t: f64,
     scratch: State<D>,
@@ -93,6 +94,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         let grid = Grid::new(D::N, config.min, config.max, config.periodic, radius + skin)?;
         let n = set.len();
         let needs = terms.needs();
+        let terms_needs_standard = terms.needs_standard();
         let evolved = terms.evolves();
         let mut aux = Aux::<D>::default();
         if needs.any(Needs::RENORMALISATION) {
@@ -138,6 +140,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
             },
             config,
             needs,
+            needs_standard: terms_needs_standard,
             evolved,
             t: 0.0,
             scratch: State::default(),
@@ -238,12 +241,12 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         self.timers.walls += t0.elapsed();
     }
 
-    fn renormalisation_pass(&mut self) {
-        if !self.needs.any(Needs::RENORMALISATION) {
+    fn renormalisation_pass(&mut self, needs: Needs) {
+        if !needs.any(Needs::RENORMALISATION) {
             return;
         }
         let t0 = Instant::now();
-        let pass = Renormalisation { needs: self.needs };
+        let pass = Renormalisation { needs };
         let mut out = std::mem::take(&mut self.renorm_out);
         self.cells
             .run_pass(&self.kernel, &self.fields(), &pass, &mut out);
@@ -300,7 +303,12 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> System<D> for Simulation<D, K, T> {
         }
         self.derived
             .update(&self.state.rho, &self.state.p, &self.state.m, &eos);
-        self.renormalisation_pass();
+        // Stages that skip the frozen D skip the pre-passes only D needs.
+        let needs = match mode {
+            EvalMode::StandardOnly => self.needs_standard,
+            _ => self.needs,
+        };
+        self.renormalisation_pass(needs);
         let t0 = Instant::now();
         let mut rates = std::mem::take(&mut self.rates);
         self.terms.with_shape(RhsVisitor {

@@ -81,6 +81,9 @@ impl<D: Dim> Term<D> for StandardTerms<D> {
     fn needs(&self) -> Needs {
         self.tuple().needs()
     }
+    fn needs_standard(&self) -> Needs {
+        self.tuple().needs_standard()
+    }
     fn evolves(&self) -> Evolved {
         self.tuple().evolves()
     }
