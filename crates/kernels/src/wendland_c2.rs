@@ -24,12 +24,8 @@ impl Kernel for WendlandC2 {
     }
     #[inline(always)]
     fn shape(q: f64) -> (f64, f64) {
-        if q >= 2.0 {
-            return (0.0, 0.0);
-        }
-        let a = 1.0 - 0.5 * q;
-        let a3 = a * a * a;
-        (a3 * a * (2.0 * q + 1.0), -5.0 * q * a3)
+        let (f, g) = Self::shape_over_q(q);
+        (f, q * g)
     }
     #[inline(always)]
     fn shape_over_q(q: f64) -> (f64, f64) {

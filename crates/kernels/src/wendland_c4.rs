@@ -25,15 +25,8 @@ impl Kernel for WendlandC4 {
     }
     #[inline(always)]
     fn shape(q: f64) -> (f64, f64) {
-        if q >= 2.0 {
-            return (0.0, 0.0);
-        }
-        let a = 1.0 - 0.5 * q;
-        let a5 = a * a * a * a * a;
-        (
-            a5 * a * (35.0 / 12.0 * q * q + 3.0 * q + 1.0),
-            -(14.0 / 3.0) * q * (1.0 + 2.5 * q) * a5,
-        )
+        let (f, g) = Self::shape_over_q(q);
+        (f, q * g)
     }
     #[inline(always)]
     fn shape_over_q(q: f64) -> (f64, f64) {

@@ -206,6 +206,17 @@ pub fn particles<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> ParticleSet<D> {
     }
     let layers = sph_scene::wall_layers(scene, scheme) as f64 * dx;
     let up = D::N - 1;
+    // Wall particles start at rest at ρ0; the wall pre-pass sets their p and ρ.
+    let add_wall = |set: &mut ParticleSet<D>, x: D::V| {
+        set.push(
+            Kind::Wall,
+            x,
+            D::V::ZERO,
+            rho0,
+            eos.pressure(rho0),
+            rho0 * vol,
+        )
+    };
     for w in &scene.walls {
         match w {
             Wall::Tank { min, max, open_top } => {
@@ -216,28 +227,12 @@ pub fn particles<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> ParticleSet<D> {
                 }
                 lattice::<D>(&lo, &hi, dx, |x| {
                     if !in_box(x, min, max) {
-                        set.push(
-                            Kind::Wall,
-                            x,
-                            D::V::ZERO,
-                            rho0,
-                            eos.pressure(rho0),
-                            rho0 * vol,
-                        );
+                        add_wall(&mut set, x);
                     }
                 });
             }
             Wall::Block { min, max } => {
-                lattice::<D>(min, max, dx, |x| {
-                    set.push(
-                        Kind::Wall,
-                        x,
-                        D::V::ZERO,
-                        rho0,
-                        eos.pressure(rho0),
-                        rho0 * vol,
-                    );
-                });
+                lattice::<D>(min, max, dx, |x| add_wall(&mut set, x));
             }
         }
     }
