@@ -4,6 +4,11 @@
 run CASE SCHEME="plain-wcsph" *ARGS:
     cargo run --release -p sph-cli -- run validation/{{CASE}}/scene.ron --scheme {{SCHEME}} {{ARGS}}
 
+# Every preset side by side on a validation case: `just compare dambreak [--quick]`;
+# writes out/compare/CASE/{report.md, metrics.json, *.png}
+compare CASE *ARGS:
+    cargo run --release -p sph-cli -- compare {{CASE}} {{ARGS}}
+
 # The test suite (what CI runs)
 test:
     cargo test --workspace --release

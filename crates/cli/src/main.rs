@@ -1,8 +1,11 @@
-//! `sph`: run scenes, list scheme presets, export runs to VTK, benchmark.
+//! `sph`: run scenes, compare schemes on validation cases, list scheme presets,
+//! export runs to VTK, benchmark.
 
 mod bench;
+mod compare;
 mod presets;
 mod run;
+mod validate;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -29,6 +32,12 @@ enum Cmd {
     },
     /// Measure particle-steps per second (no output files).
     Bench(bench::BenchArgs),
+    /// Run a validation case for several schemes and resolutions; writes
+    /// out/compare/CASE/{report.md, metrics.json, *.png}.
+    Compare(compare::CompareArgs),
+    /// Run validation cases and check their figures against the pass thresholds of
+    /// each case's validate.ron; exit 1 when one fails.
+    Validate(validate::ValidateArgs),
 }
 
 #[derive(Subcommand)]
@@ -69,5 +78,7 @@ fn main() -> ExitCode {
             }
         },
         Cmd::Bench(a) => bench::bench(a),
+        Cmd::Compare(a) => compare::compare(a),
+        Cmd::Validate(a) => validate::validate(a),
     }
 }

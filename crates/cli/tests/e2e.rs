@@ -331,6 +331,10 @@ fn every_preset_runs_the_dam_break() {
         ("xsph", "xsph"),
         ("shepard", "shepard"),
         ("mls", "mls"),
+        ("delta-plus", "antuono"),
+        ("delta-plus-consistent", "quasi-lagrangian"),
+        ("delta-ale", "delta-ale"),
+        ("delta-les", "les-diffusion"),
     ];
     let listed =
         String::from_utf8_lossy(&sph().arg("schemes").output().unwrap().stdout).to_string();
@@ -355,6 +359,10 @@ fn every_preset_runs_the_dam_break() {
                 || s["scheme"]["density_filter"]["name"] == term,
             "{preset}: {term} not among {terms:?} or the filter"
         );
+        // Every scheme keeps the fluid mass (δ-ALE's mass flux included: walls are
+        // impermeable) to round-off.
+        let drift = s["mass_relative_drift"].as_f64().unwrap();
+        assert!(drift.abs() < 1e-12, "{preset}: mass drift {drift}");
         // The wall probes are wet after the impact: the noise index is reported.
         assert!(
             s["pressure_noise"]["P1"].as_f64().is_some(),

@@ -136,6 +136,15 @@ fn deserialize<T: for<'a> serde::Deserialize<'a>>(src: &Source) -> Result<T, Con
     })
 }
 
+/// Parses any other RON document of the project (a case's `validate.ron`), with
+/// the same `file:line:col` errors as scenes and schemes.
+pub fn parse_ron<T: for<'a> serde::Deserialize<'a>>(
+    file: &str,
+    text: &str,
+) -> Result<T, ConfigError> {
+    deserialize(&Source::new(file, text.to_string()))
+}
+
 /// Parses a scene from text, after applying the overrides that do not start with `scheme.`.
 pub fn parse_scene(
     file: &str,

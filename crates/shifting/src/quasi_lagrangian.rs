@@ -36,7 +36,7 @@
 //!     neglected exchange would carry (zero in a uniform flow).
 //!
 //! The mass diffusion D^m of δ-ALE-SPH is not included. Wall neighbours enter with
-//! δu = 0.
+//! δu = 0, and exchange no mass (impermeable walls: Σ_fluid dm_i/dt = 0 exactly).
 //! References: P.N. Sun, A. Colagrossi, S. Marrone, M. Antuono, A.M. Zhang, "A
 //! consistent approach to particle shifting in the δ-Plus-SPH model", Comput.
 //! Methods Appl. Mech. Engrg. 348 (2019) 912–934; M. Antuono, P.N. Sun, S. Marrone,
@@ -73,7 +73,9 @@ impl<D: Dim> Term<D> for QuasiLagrangian {
         let dj = du_j.dot(g.grad_w);
         acc.drho += (rho_j - rho_i) * dj * vj;
         acc.du += (f.u[j] - f.u[i]) * (f.m[j] * dj / rho_i);
-        if self.mass {
+        // Walls are impermeable: no mass crosses a fluid–wall pair (a one-sided
+        // flux there would change the fluid mass, 2 % in 1.2 s of dam break).
+        if self.mass && f.is_fluid(j) {
             acc.dm += f.vol(i) * (du_j * rho_j + du_i * rho_i).dot(g.grad_w) * vj;
         }
     }

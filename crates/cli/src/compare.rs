@@ -1,0 +1,183 @@
+//! `sph compare`.
+
+use crate::{presets, run};
+use clap::Args;
+use sph_compare::{run_all, Case, Job};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+/// Arguments of `sph compare`.
+#[derive(Args)]
+pub struct CompareArgs {
+    /// A case folder of `validation/` (`dambreak`, `taylor-green`, ...) or a path to
+    /// a folder holding `scene.ron`.
+    pub case: String,
+    /// Schemes to compare, comma-separated presets or scheme files (default: every
+    /// preset that applies to the case).
+    #[arg(long, value_delimiter = ',')]
+    pub schemes: Vec<String>,
+    /// Particle spacings, comma-separated (default: the case's ladder).
+    #[arg(long, value_delimiter = ',')]
+    pub resolutions: Vec<f64>,
+    /// The case's fast ladder (and a shorter end time where the case allows).
+    #[arg(long)]
+    pub quick: bool,
+    /// End time of every run (overrides the scene's and the quick one).
+    #[arg(long)]
+    pub t_end: Option<f64>,
+    /// Override a field of every run, as `sph run --set`. Repeatable.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Runs at the same time (default: the number of cores).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Threads per run (default: cores / jobs, at least 1).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Output folder (default: out/compare/<case>/).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// The case folder: a path, or a name under `validation/` of the working directory
+/// or of the source tree.
+pub fn case_folder(case: &str) -> Option<PathBuf> {
+    let p = Path::new(case);
+    if p.join("scene.ron").is_file() {
+        return Some(p.to_path_buf());
+    }
+    let source = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../validation");
+    [PathBuf::from("validation"), source]
+        .into_iter()
+        .map(|v| v.join(case))
+        .find(|d| d.join("scene.ron").is_file())
+}
+
+fn fail(msg: impl std::fmt::Display) -> ExitCode {
+    eprintln!("error: {msg}");
+    ExitCode::from(2)
+}
+
+/// `sph compare`: exit 0 when the comparison completed (runs that blew up are rows
+/// of it), 2 on bad input, 130 when interrupted.
+pub fn compare(a: CompareArgs) -> ExitCode {
+    let Some(folder) = case_folder(&a.case) else {
+        return fail(format!(
+            "no case `{}`: expected a folder of validation/ with a scene.ron, or a path to one",
+            a.case
+        ));
+    };
+    let scene_file = folder.join("scene.ron");
+    // The case as written, for its ladder and reference.
+    let (scene0, _) = match run::load(&scene_file, "plain-wcsph", &a.set, a.t_end) {
+        Ok(x) => x,
+        Err(errs) => {
+            for e in errs {
+                eprintln!("error: {e}");
+            }
+            return ExitCode::from(2);
+        }
+    };
+    let case = match Case::new(&folder, &scene0) {
+        Ok(c) => c,
+        Err(e) => return fail(e),
+    };
+    let ladder = if a.resolutions.is_empty() {
+        case.ladder(scene0.dx, a.quick)
+    } else {
+        a.resolutions.clone()
+    };
+    if let Some(bad) = ladder.iter().find(|d| !(d.is_finite() && **d > 0.0)) {
+        return fail(format!("--resolutions: {bad} is not a positive spacing"));
+    }
+    let t_end = a.t_end.or(if a.quick { case.quick_t_end() } else { None });
+    let explicit = !a.schemes.is_empty();
+    let names: Vec<String> = if explicit {
+        a.schemes.clone()
+    } else {
+        presets::PRESETS
+            .iter()
+            .map(|(n, _)| n.to_string())
+            .collect()
+    };
+    // Every (resolution, scheme) is validated before anything runs; the finest
+    // resolutions first, so that the longest runs do not finish last alone.
+    let mut fine_first = ladder.clone();
+    fine_first.sort_by(|x, y| x.total_cmp(y));
+    let mut jobs = Vec::new();
+    for dx in &fine_first {
+        for name in &names {
+            let mut set = a.set.clone();
+            set.push(format!("dx={dx:?}"));
+            match run::load(&scene_file, name, &set, t_end) {
+                Ok((scene, scheme)) => jobs.push(Job {
+                    scheme_name: name.clone(),
+                    scheme,
+                    scene,
+                }),
+                Err(errs) if explicit => {
+                    for e in errs {
+                        eprintln!("error: {e}");
+                    }
+                    return ExitCode::from(2);
+                }
+                Err(errs) => eprintln!(
+                    "{name} does not apply to {} at dx = {dx}: {}",
+                    case.name,
+                    errs.first().map(|e| e.to_string()).unwrap_or_default()
+                ),
+            }
+        }
+    }
+    if jobs.is_empty() {
+        return fail("no run to do");
+    }
+    let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+    let parallel = a.jobs.unwrap_or(cores).clamp(1, jobs.len());
+    let threads = a.threads.unwrap_or((cores / parallel).max(1));
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = stop.clone();
+        let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
+    }
+    eprintln!(
+        "{}: {} runs ({} schemes × dx {:?}), {parallel} at a time, {threads} thread(s) each",
+        case.name,
+        jobs.len(),
+        names.len(),
+        ladder
+    );
+    let mut rows = run_all(&case, &jobs, parallel, threads, stop.clone(), !a.quiet);
+    // The table: coarse to fine, schemes in the order asked for.
+    let order = |n: &str| names.iter().position(|m| m == n).unwrap_or(usize::MAX);
+    rows.sort_by(|x, y| {
+        y.dx.total_cmp(&x.dx)
+            .then(order(&x.scheme).cmp(&order(&y.scheme)))
+    });
+    let (primary, _) = case.primary();
+    println!("{}", sph_compare::table(&rows, primary));
+    let out = a
+        .out
+        .unwrap_or_else(|| PathBuf::from(format!("out/compare/{}", case.name)));
+    match sph_compare::write(&out, &case, &case.plots(&jobs[0].scene), &rows, a.quick) {
+        Ok((files, warnings)) => {
+            for w in warnings {
+                eprintln!("warning: {w}");
+            }
+            for f in files {
+                println!("wrote {}", f.display());
+            }
+        }
+        Err(e) => return fail(e),
+    }
+    if stop.load(Ordering::Relaxed) {
+        ExitCode::from(130)
+    } else {
+        ExitCode::SUCCESS
+    }
+}

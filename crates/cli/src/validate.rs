@@ -1,0 +1,157 @@
+//! `sph validate`.
+
+use crate::compare::case_folder;
+use crate::run;
+use clap::Args;
+use sph_compare::validate::{judge, verdict_table, ValidateSpec, Verdict};
+use sph_compare::{run_all, Case, Job};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+/// Arguments of `sph validate`.
+#[derive(Args)]
+pub struct ValidateArgs {
+    /// Cases (folders of `validation/` with a `validate.ron`; default: all of them).
+    pub cases: Vec<String>,
+    /// The quick set (what CI runs).
+    #[arg(long)]
+    pub quick: bool,
+    /// Runs at the same time (default: the number of cores).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Output folder for verdicts.json and report.md (default: out/validate/).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// The cases of `validation/` that have a `validate.ron`, by name.
+fn all_cases() -> Vec<String> {
+    let mut names: Vec<String> = [
+        "validation".into(),
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../validation"),
+    ]
+    .iter()
+    .find(|d| d.is_dir())
+    .and_then(|d| std::fs::read_dir(d).ok())
+    .into_iter()
+    .flatten()
+    .filter_map(|e| e.ok())
+    .filter(|e| e.path().join("validate.ron").is_file())
+    .map(|e| e.file_name().to_string_lossy().to_string())
+    .collect();
+    names.sort();
+    names
+}
+
+fn errors(errs: Vec<sph_scene::ConfigError>) -> ExitCode {
+    for e in errs {
+        eprintln!("error: {e}");
+    }
+    ExitCode::from(2)
+}
+
+/// `sph validate`: exit 0 when every check passes, 1 when one fails, 2 on bad
+/// input, 130 when interrupted.
+pub fn validate(a: ValidateArgs) -> ExitCode {
+    let names = if a.cases.is_empty() {
+        all_cases()
+    } else {
+        a.cases.clone()
+    };
+    if names.is_empty() {
+        eprintln!("error: no case with a validate.ron under validation/");
+        return ExitCode::from(2);
+    }
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = stop.clone();
+        let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
+    }
+    let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+    let mut verdicts: Vec<Verdict> = Vec::new();
+    for name in &names {
+        let Some(folder) = case_folder(name) else {
+            eprintln!("error: no case `{name}` under validation/");
+            return ExitCode::from(2);
+        };
+        let file = folder.join("validate.ron");
+        let label = file.display().to_string();
+        let spec: ValidateSpec = match std::fs::read_to_string(&file) {
+            Ok(text) => match sph_scene::parse_ron(&label, &text) {
+                Ok(s) => s,
+                Err(e) => return errors(vec![e]),
+            },
+            Err(e) => {
+                eprintln!("error: {label}: {e}");
+                return ExitCode::from(2);
+            }
+        };
+        let level = if a.quick { &spec.quick } else { &spec.full };
+        let scene_file = folder.join("scene.ron");
+        let mut keys: Vec<(String, Vec<String>)> = Vec::new();
+        for c in &spec.checks {
+            if !keys.contains(&c.run_key()) {
+                keys.push(c.run_key());
+            }
+        }
+        let mut jobs = Vec::new();
+        for (scheme, set) in &keys {
+            let mut set = set.clone();
+            set.push(format!("dx={:?}", level.dx));
+            match run::load(&scene_file, scheme, &set, level.t_end) {
+                Ok((scene, spec)) => jobs.push(Job {
+                    scheme_name: scheme.clone(),
+                    scheme: spec,
+                    scene,
+                }),
+                Err(errs) => return errors(errs),
+            }
+        }
+        let Some(first) = jobs.first() else { continue };
+        let case = match Case::new(&folder, &first.scene) {
+            Ok(c) => c,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
+            }
+        };
+        let parallel = a.jobs.unwrap_or(cores).clamp(1, jobs.len());
+        let threads = (cores / parallel).max(1);
+        eprintln!("{name}: {} runs at dx = {}", jobs.len(), level.dx);
+        let rows = run_all(&case, &jobs, parallel, threads, stop.clone(), !a.quiet);
+        for c in &spec.checks {
+            if let Some(k) = keys.iter().position(|k| *k == c.run_key()) {
+                verdicts.push(judge(name, c, &rows[k]));
+            }
+        }
+        if stop.load(Ordering::Relaxed) {
+            break;
+        }
+    }
+    let table = verdict_table(&verdicts);
+    println!("{table}");
+    let out = a.out.unwrap_or_else(|| PathBuf::from("out/validate"));
+    let written = std::fs::create_dir_all(&out)
+        .and_then(|_| std::fs::write(out.join("report.md"), &table))
+        .and_then(|_| {
+            let json = serde_json::to_string_pretty(&verdicts).unwrap_or_default();
+            std::fs::write(out.join("verdicts.json"), json)
+        });
+    if let Err(e) = written {
+        eprintln!("error: writing {}: {e}", out.display());
+    }
+    let failed = verdicts.iter().filter(|v| !v.pass).count();
+    println!("{} checks, {failed} failed", verdicts.len());
+    if stop.load(Ordering::Relaxed) {
+        ExitCode::from(130)
+    } else if failed > 0 {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    }
+}

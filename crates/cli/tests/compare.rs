@@ -1,0 +1,140 @@
+//! End-to-end runs of `sph compare`: the report, metrics.json and plots of a small
+//! dam-break comparison, a run that blows up as a row of the table, bad input.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn sph() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_sph"));
+    c.current_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."));
+    c
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("sph-compare-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn metrics(dir: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join("metrics.json")).expect("metrics.json");
+    serde_json::from_str(&text).expect("valid JSON")
+}
+
+fn is_png(path: &Path) -> bool {
+    std::fs::read(path).is_ok_and(|b| b.len() > 1000 && b.starts_with(b"\x89PNG\r\n\x1a\n"))
+}
+
+#[test]
+fn a_dam_break_comparison_writes_its_report_metrics_and_plots() {
+    let out = tmp("dambreak");
+    let st = sph()
+        .args([
+            "compare",
+            "dambreak",
+            "--schemes",
+            "molteni,delta-sph",
+            "--resolutions",
+            "0.06,0.05",
+            "--t-end",
+            "0.75",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let m = metrics(&out);
+    assert_eq!(m["case"], "dambreak");
+    assert_eq!(m["primary"], "front_error");
+    let runs = m["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 4);
+    for r in runs {
+        assert_eq!(r["status"], "ok", "{r}");
+        // Constant masses: the fluid mass is exact.
+        assert!(r["mass_drift"].as_f64().unwrap().abs() < 1e-12, "{r}");
+        // Even at 17–20 particles across the column the surge front stays within
+        // 0.3 L of Koshizuka & Oka's on average over T ≤ 3.1.
+        let dz = r["metrics"]["front_error"].as_f64().unwrap();
+        assert!(dz > 0.0 && dz < 0.3, "front error {dz}: {r}");
+        // An inviscid dam break only loses mechanical energy.
+        let de = r["energy_error"].as_f64().unwrap();
+        assert!(de < 0.0 && de > -0.5, "energy error {de}: {r}");
+        assert!(r["steps"].as_u64().unwrap() > 0);
+        assert!(r["cost_share"]["pairs"].as_f64().unwrap() > 0.0);
+    }
+    // The front of the Pareto set is made of runs of the table.
+    let front = m["pareto"].as_array().unwrap();
+    assert!(!front.is_empty());
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("| molteni | 0.06 |"), "{report}");
+    assert!(report.contains("Pareto front"), "{report}");
+    for png in ["front.png", "P1.png", "P2.png", "accuracy_vs_cost.png"] {
+        assert!(is_png(&out.join(png)), "{png}");
+        assert!(report.contains(png), "{png} not in report.md");
+    }
+}
+
+#[test]
+fn a_run_that_blows_up_is_a_row_not_a_failure() {
+    let out = tmp("unstable");
+    // Four times the explicit stability bound of the forward-Euler-type schemes.
+    let st = sph()
+        .args([
+            "compare",
+            "dambreak",
+            "--schemes",
+            "plain-wcsph",
+            "--resolutions",
+            "0.06",
+            "--t-end",
+            "0.5",
+            "--set",
+            "scheme.time_step.courant=4",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let m = metrics(&out);
+    let r = &m["runs"][0];
+    assert_eq!(r["status"], "unstable", "{r}");
+    assert!(r["t_reached"].as_f64().unwrap() < 0.5);
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("unstable at t ="), "{report}");
+    assert!(report.contains("Did not finish"), "{report}");
+}
+
+#[test]
+fn an_unknown_case_or_scheme_is_reported() {
+    let o = sph()
+        .args(["compare", "no-such-case", "--quiet"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no case `no-such-case`"));
+    let o = sph()
+        .args([
+            "compare",
+            "dambreak",
+            "--schemes",
+            "molteni,nope",
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("nope") && err.contains("no such preset"),
+        "{err}"
+    );
+    let o = sph()
+        .args(["compare", "dambreak", "--resolutions", "0.06,-1", "--quiet"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+}

@@ -1,0 +1,249 @@
+//! Running the (scheme, resolution) grid of a comparison: several runs at once, each
+//! in its own thread pool, one progress bar for the whole grid, and every outcome a
+//! row — a run that blows up or fails to start does not stop the others.
+
+use crate::cases::{Case, Scores};
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
+use sph_core::Dim;
+use sph_scene::{Scene, SchemeSpec};
+use sph_solver::{Diagnostics, Observer, Recorder, Snapshot, Status};
+use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+
+/// One run of the grid: a validated scene (at its resolution) and scheme.
+pub struct Job {
+    /// Preset or file name of the scheme.
+    pub scheme_name: String,
+    /// The scheme.
+    pub scheme: SchemeSpec,
+    /// The scene with its resolution and end time applied.
+    pub scene: Scene,
+}
+
+/// One row of the comparison.
+#[derive(Clone, Debug, Serialize)]
+pub struct RunRow {
+    /// Scheme name.
+    pub scheme: String,
+    /// Particle spacing.
+    pub dx: f64,
+    /// All particles.
+    pub particles: usize,
+    /// Fluid particles.
+    pub fluid_particles: usize,
+    /// Time steps.
+    pub steps: usize,
+    /// Right-hand-side evaluations.
+    pub rhs_evaluations: usize,
+    /// Wall-clock seconds of the time loop.
+    pub wall_seconds: f64,
+    /// particles × steps / wall seconds.
+    pub particle_steps_per_second: f64,
+    /// Threads the run used.
+    pub threads: usize,
+    /// `ok`, `unstable`, `interrupted` or `error`.
+    pub status: String,
+    /// Why, when not ok.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
+    /// Simulated time reached.
+    pub t_reached: f64,
+    /// (m_end − m_0)/m_0.
+    pub mass_drift: f64,
+    /// Accuracy figures, energy error and noise index.
+    #[serde(flatten)]
+    pub scores: Scores,
+    /// Share of the time loop per phase (neighbours, walls, renormalisation,
+    /// shifting, pairs).
+    pub cost_share: BTreeMap<String, f64>,
+}
+
+impl RunRow {
+    /// Whether the run reached its end time.
+    pub fn ok(&self) -> bool {
+        self.status == "ok"
+    }
+    /// A figure of the row by name (a metric, `energy_error` or `noise_index`).
+    pub fn figure(&self, name: &str) -> Option<f64> {
+        match name {
+            "energy_error" => self.scores.energy_error,
+            "noise_index" => self.scores.noise_index,
+            _ => self.scores.metrics.get(name).copied(),
+        }
+    }
+}
+
+/// Records the run and publishes its progress (fraction of t_end, in 1/1000).
+struct Tracker<'a> {
+    rec: Recorder,
+    t_end: f64,
+    progress: &'a AtomicU64,
+}
+
+impl<D: Dim> Observer<D> for Tracker<'_> {
+    fn diagnostics(&mut self, d: &Diagnostics) -> std::io::Result<()> {
+        Observer::<D>::diagnostics(&mut self.rec, d)
+    }
+    fn snapshot(&mut self, t: f64, s: &Snapshot<'_, D>) -> std::io::Result<()> {
+        Observer::<D>::snapshot(&mut self.rec, t, s)
+    }
+    fn progress(&mut self, t: f64, _steps: usize) {
+        let f = (t / self.t_end * 1000.0).clamp(0.0, 1000.0) as u64;
+        self.progress.store(f, Ordering::Relaxed);
+    }
+}
+
+fn run_one(case: &Case, job: &Job, threads: usize, stop: Arc<AtomicBool>, p: &AtomicU64) -> RunRow {
+    let mut row = RunRow {
+        scheme: job.scheme_name.clone(),
+        dx: job.scene.dx,
+        particles: 0,
+        fluid_particles: 0,
+        steps: 0,
+        rhs_evaluations: 0,
+        wall_seconds: 0.0,
+        particle_steps_per_second: 0.0,
+        threads,
+        status: "error".into(),
+        reason: None,
+        t_reached: 0.0,
+        mass_drift: 0.0,
+        scores: Scores::default(),
+        cost_share: BTreeMap::new(),
+    };
+    let mut tracker = Tracker {
+        rec: Recorder::default(),
+        t_end: job.scene.t_end,
+        progress: p,
+    };
+    let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+        Ok(p) => p,
+        Err(e) => {
+            row.reason = Some(format!("thread pool: {e}"));
+            return row;
+        }
+    };
+    let result =
+        pool.install(|| sph_solver::run_scene(&job.scene, &job.scheme, stop, &mut tracker));
+    p.store(1000, Ordering::Relaxed);
+    let r = match result {
+        Ok(r) => r,
+        Err(e) => {
+            row.reason = Some(e);
+            return row;
+        }
+    };
+    let o = &r.outcome;
+    row.particles = r.particles.0;
+    row.fluid_particles = r.particles.1;
+    row.steps = o.steps;
+    row.rhs_evaluations = r.evaluations;
+    row.wall_seconds = o.wall_seconds;
+    if o.wall_seconds > 0.0 {
+        row.particle_steps_per_second = (r.particles.0 * o.steps) as f64 / o.wall_seconds;
+    }
+    row.status = match o.status {
+        Status::Ok => "ok",
+        Status::Unstable => "unstable",
+        Status::Interrupted => "interrupted",
+    }
+    .into();
+    row.reason = o.reason.clone();
+    row.t_reached = o.t;
+    if o.mass.0 > 0.0 {
+        row.mass_drift = (o.mass.1 - o.mass.0) / o.mass.0;
+    }
+    let tm = &r.timers;
+    let phases = [
+        ("neighbours", tm.neighbours),
+        ("walls", tm.walls),
+        ("renormalisation", tm.renormalisation),
+        ("shifting", tm.shifting),
+        ("pairs", tm.pairs),
+    ];
+    for (name, d) in phases {
+        if o.wall_seconds > 0.0 && !d.is_zero() {
+            row.cost_share
+                .insert(name.into(), d.as_secs_f64() / o.wall_seconds);
+        }
+    }
+    row.scores = case.score(&job.scene, &tracker.rec);
+    row
+}
+
+/// Runs every job, `parallel` at a time with `threads` threads each, and returns the
+/// rows in job order. `stop` ends every run cleanly (their rows say `interrupted`).
+pub fn run_all(
+    case: &Case,
+    jobs: &[Job],
+    parallel: usize,
+    threads: usize,
+    stop: Arc<AtomicBool>,
+    show_progress: bool,
+) -> Vec<RunRow> {
+    let n = jobs.len();
+    let progress: Vec<AtomicU64> = (0..n).map(|_| AtomicU64::new(0)).collect();
+    let running: Vec<AtomicBool> = (0..n).map(|_| AtomicBool::new(false)).collect();
+    let rows: Mutex<Vec<Option<RunRow>>> = Mutex::new(vec![None; n]);
+    let next = AtomicUsize::new(0);
+    let done = AtomicUsize::new(0);
+    let bar = if show_progress {
+        let b = ProgressBar::new(1000 * n as u64);
+        b.set_style(
+            ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] {wide_bar} {percent}% ETA {eta}\n{msg}",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        b
+    } else {
+        ProgressBar::hidden()
+    };
+    std::thread::scope(|s| {
+        for _ in 0..parallel.clamp(1, n.max(1)) {
+            s.spawn(|| loop {
+                let k = next.fetch_add(1, Ordering::Relaxed);
+                if k >= n {
+                    break;
+                }
+                running[k].store(true, Ordering::Relaxed);
+                let row = run_one(case, &jobs[k], threads, stop.clone(), &progress[k]);
+                running[k].store(false, Ordering::Relaxed);
+                if let Ok(mut r) = rows.lock() {
+                    r[k] = Some(row);
+                }
+                done.fetch_add(1, Ordering::Relaxed);
+            });
+        }
+        while done.load(Ordering::Relaxed) < n {
+            let pos: u64 = progress.iter().map(|p| p.load(Ordering::Relaxed)).sum();
+            bar.set_position(pos);
+            let now: Vec<String> = (0..n)
+                .filter(|&k| running[k].load(Ordering::Relaxed))
+                .map(|k| {
+                    format!(
+                        "{} dx={} {:.0}%",
+                        jobs[k].scheme_name,
+                        jobs[k].scene.dx,
+                        progress[k].load(Ordering::Relaxed) as f64 / 10.0
+                    )
+                })
+                .collect();
+            bar.set_message(format!(
+                "{}/{n} runs done; running: {}",
+                done.load(Ordering::Relaxed),
+                now.join(", ")
+            ));
+            std::thread::sleep(Duration::from_millis(200));
+        }
+    });
+    bar.finish_and_clear();
+    rows.into_inner()
+        .unwrap_or_default()
+        .into_iter()
+        .flatten()
+        .collect()
+}

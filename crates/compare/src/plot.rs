@@ -1,0 +1,282 @@
+//! PNG plots (plotters, bitmap backend, text drawn with the bundled DejaVu Sans so
+//! that no system font library is needed): one curve per scheme against the
+//! reference, and accuracy against cost with the Pareto front.
+//!
+//! Logarithmic axes are drawn as log10 of the values on a linear axis, labelled
+//! with the values themselves.
+
+use crate::cases::CurvePlot;
+use plotters::prelude::*;
+use std::path::Path;
+use std::sync::Once;
+
+static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+static REGISTER: Once = Once::new();
+
+fn font() {
+    REGISTER.call_once(|| {
+        // The bundled font is valid; a failure would only leave the labels blank.
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    });
+}
+
+fn err(e: impl std::fmt::Display) -> String {
+    e.to_string()
+}
+
+/// Bounds of a set of points, padded by 5 %.
+fn bounds(pts: impl Iterator<Item = (f64, f64)>) -> Option<((f64, f64), (f64, f64))> {
+    let mut b: Option<((f64, f64), (f64, f64))> = None;
+    for (x, y) in pts.filter(|(x, y)| x.is_finite() && y.is_finite()) {
+        b = Some(match b {
+            None => ((x, x), (y, y)),
+            Some(((x0, x1), (y0, y1))) => ((x0.min(x), x1.max(x)), (y0.min(y), y1.max(y))),
+        });
+    }
+    b.map(|((x0, x1), (y0, y1))| {
+        let pad = |a: f64, b: f64| {
+            let d = if b > a {
+                0.05 * (b - a)
+            } else {
+                0.5 * a.abs().max(1e-12)
+            };
+            (a - d, b + d)
+        };
+        (pad(x0, x1), pad(y0, y1))
+    })
+}
+
+fn log_label(v: &f64) -> String {
+    let x = 10f64.powf(*v);
+    if (0.01..1000.0).contains(&x) {
+        format!("{x:.3}")
+            .trim_end_matches('0')
+            .trim_end_matches('.')
+            .to_string()
+    } else {
+        format!("{x:.0e}")
+    }
+}
+
+/// Sixteen colours that stay apart on white (Tableau 10, then darker tones).
+const COLOURS: [(u8, u8, u8); 16] = [
+    (31, 119, 180),
+    (255, 127, 14),
+    (44, 160, 44),
+    (214, 39, 40),
+    (148, 103, 189),
+    (140, 86, 75),
+    (227, 119, 194),
+    (127, 127, 127),
+    (188, 189, 34),
+    (23, 190, 207),
+    (0, 0, 128),
+    (128, 0, 0),
+    (0, 100, 0),
+    (85, 85, 0),
+    (75, 0, 130),
+    (0, 90, 90),
+];
+
+/// The colour of line `k`.
+pub fn colour(k: usize) -> RGBColor {
+    let (r, g, b) = COLOURS[k % COLOURS.len()];
+    RGBColor(r, g, b)
+}
+
+/// Lines with more entries than this are drawn as small multiples.
+const OVERLAY_MAX: usize = 6;
+
+/// One line per run (`lines`: label and points) with the plot's reference: all in
+/// one chart for a few runs, one panel per run (shared axes) for more.
+pub fn curves(
+    path: &Path,
+    plot: &CurvePlot,
+    lines: &[(String, Vec<(f64, f64)>)],
+) -> Result<(), String> {
+    font();
+    let ty = |y: f64| if plot.log_y { y.max(1e-300).log10() } else { y };
+    let x_max = plot.x_max.unwrap_or(f64::INFINITY);
+    let keep = |&&(x, _): &&(f64, f64)| x <= x_max;
+    let all = lines
+        .iter()
+        .flat_map(|(_, p)| p.iter())
+        .chain(plot.reference.iter().flat_map(|(_, p)| p.iter()))
+        .filter(keep)
+        .map(|&(x, y)| (x, ty(y)));
+    let Some(((x0, x1), (y0, y1))) = bounds(all) else {
+        return Err(format!("{}: nothing to plot", plot.curve));
+    };
+    let overlay = lines.len() <= OVERLAY_MAX;
+    let (w, h) = if overlay { (1200, 800) } else { (1600, 1200) };
+    let root = BitMapBackend::new(path, (w, h)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let title = if overlay {
+        plot.title.clone()
+    } else {
+        format!("{}: {} against {}", plot.title, plot.y_label, plot.x_label)
+    };
+    let root = root.titled(&title, ("sans-serif", 28)).map_err(err)?;
+    let groups: Vec<Vec<usize>> = if overlay {
+        vec![(0..lines.len()).collect()]
+    } else {
+        (0..lines.len()).map(|k| vec![k]).collect()
+    };
+    let cols = (groups.len() as f64).sqrt().ceil() as usize;
+    let rows = groups.len().div_ceil(cols);
+    let panels = root.split_evenly((rows, cols));
+    let ylab = |v: &f64| {
+        if plot.log_y {
+            log_label(v)
+        } else {
+            format!("{v:.2}")
+        }
+    };
+    let small = !overlay;
+    for (panel, group) in panels.iter().zip(&groups) {
+        let mut b = ChartBuilder::on(panel);
+        b.margin(if small { 6 } else { 15 })
+            .x_label_area_size(if small { 28 } else { 50 })
+            .y_label_area_size(if small { 48 } else { 80 });
+        if small {
+            b.caption(&lines[group[0]].0, ("sans-serif", 16));
+        }
+        let mut chart = b.build_cartesian_2d(x0..x1, y0..y1).map_err(err)?;
+        let mut mesh = chart.configure_mesh();
+        mesh.y_label_formatter(&ylab)
+            .label_style(("sans-serif", if small { 11 } else { 16 }))
+            .axis_desc_style(("sans-serif", 20));
+        if small {
+            mesh.x_labels(5).y_labels(5).light_line_style(WHITE);
+        } else {
+            mesh.x_desc(&plot.x_label).y_desc(&plot.y_label);
+        }
+        mesh.draw().map_err(err)?;
+        if let Some((label, pts)) = &plot.reference {
+            let series = pts.iter().filter(keep).map(|&(x, y)| (x, ty(y)));
+            let ann = chart
+                .draw_series(if pts.len() <= 40 {
+                    series
+                        .map(|p| {
+                            Circle::new(p, if small { 4 } else { 6 }, BLACK.stroke_width(2))
+                                .into_dyn()
+                        })
+                        .collect::<Vec<_>>()
+                } else {
+                    vec![
+                        PathElement::new(series.collect::<Vec<_>>(), BLACK.stroke_width(3))
+                            .into_dyn(),
+                    ]
+                })
+                .map_err(err)?;
+            if !small {
+                ann.label(label).legend(|(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(3))
+                });
+            }
+        }
+        for &k in group {
+            let (label, pts) = &lines[k];
+            let c = colour(k);
+            let ann = chart
+                .draw_series(LineSeries::new(
+                    pts.iter().filter(keep).map(|&(x, y)| (x, ty(y))),
+                    c.stroke_width(2),
+                ))
+                .map_err(err)?;
+            if !small {
+                ann.label(label).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(3))
+                });
+            }
+        }
+        if !small {
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .label_font(("sans-serif", 15))
+                .position(SeriesLabelPosition::UpperLeft)
+                .draw()
+                .map_err(err)?;
+        }
+    }
+    root.present().map_err(err)
+}
+
+/// A point of the accuracy-versus-cost plot.
+pub struct CostPoint {
+    /// Scheme and resolution.
+    pub label: String,
+    /// Wall seconds.
+    pub cost: f64,
+    /// The accuracy figure (smaller is better).
+    pub error: f64,
+    /// On the Pareto front.
+    pub front: bool,
+    /// Index of the resolution in the ladder (marker shape).
+    pub level: usize,
+}
+
+/// Accuracy against cost, both logarithmic, the Pareto front joined and labelled.
+pub fn accuracy_vs_cost(
+    path: &Path,
+    title: &str,
+    y_label: &str,
+    pts: &[CostPoint],
+) -> Result<(), String> {
+    font();
+    let tr = |p: &CostPoint| (p.cost.max(1e-6).log10(), p.error.max(1e-300).log10());
+    let Some(((x0, x1), (y0, y1))) = bounds(pts.iter().map(tr)) else {
+        return Err("accuracy vs cost: no finished run with the figure".into());
+    };
+    let root = BitMapBackend::new(path, (1200, 800)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 28))
+        .margin(15)
+        .x_label_area_size(50)
+        .y_label_area_size(80)
+        .build_cartesian_2d(x0..x1 + 0.25 * (x1 - x0).max(0.1), y0..y1)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("wall seconds (log)")
+        .y_desc(y_label)
+        .x_label_formatter(&log_label)
+        .y_label_formatter(&log_label)
+        .label_style(("sans-serif", 16))
+        .axis_desc_style(("sans-serif", 20))
+        .draw()
+        .map_err(err)?;
+    let mut front: Vec<(f64, f64)> = pts.iter().filter(|p| p.front).map(tr).collect();
+    front.sort_by(|a, b| a.0.total_cmp(&b.0));
+    chart
+        .draw_series(LineSeries::new(front, RED.stroke_width(2)))
+        .map_err(err)?
+        .label("Pareto front")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED.stroke_width(3)));
+    for p in pts {
+        let (x, y) = tr(p);
+        let c = if p.front { RED } else { RGBColor(60, 60, 160) };
+        let style = c.filled();
+        if p.level == 0 {
+            chart.draw_series(std::iter::once(Circle::new((x, y), 6, style)))
+        } else {
+            chart.draw_series(std::iter::once(TriangleMarker::new((x, y), 8, style)))
+        }
+        .map_err(err)?;
+        let font = ("sans-serif", 14).into_font().color(&c);
+        let text = EmptyElement::at((x, y)) + Text::new(p.label.clone(), (9, -7), font);
+        chart.draw_series(std::iter::once(text)).map_err(err)?;
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 15))
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(err)?;
+    root.present().map_err(err)
+}
