@@ -93,8 +93,9 @@ pub fn validate(a: ValidateArgs) -> ExitCode {
         };
         let level = if a.quick { &spec.quick } else { &spec.full };
         let scene_file = folder.join("scene.ron");
+        let checks: Vec<_> = spec.checks.iter().filter(|c| c.applies(a.quick)).collect();
         let mut keys: Vec<(String, Vec<String>)> = Vec::new();
-        for c in &spec.checks {
+        for c in &checks {
             if !keys.contains(&c.run_key()) {
                 keys.push(c.run_key());
             }
@@ -124,7 +125,7 @@ pub fn validate(a: ValidateArgs) -> ExitCode {
         let threads = (cores / parallel).max(1);
         eprintln!("{name}: {} runs at dx = {}", jobs.len(), level.dx);
         let rows = run_all(&case, &jobs, parallel, threads, stop.clone(), !a.quiet);
-        for c in &spec.checks {
+        for c in &checks {
             if let Some(k) = keys.iter().position(|k| *k == c.run_key()) {
                 verdicts.push(judge(name, c, &rows[k]));
             }

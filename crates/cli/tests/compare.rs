@@ -138,3 +138,65 @@ fn an_unknown_case_or_scheme_is_reported() {
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn the_quick_validation_set_passes() {
+    let out = tmp("validate");
+    let o = sph()
+        .args(["validate", "--quick", "--quiet", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let table = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{table}");
+    for case in ["dambreak", "hydrostatic", "taylor-green"] {
+        assert!(table.contains(&format!("| {case} |")), "{case}: {table}");
+    }
+    assert!(!table.contains("FAIL"), "{table}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("verdicts.json")).unwrap()).unwrap();
+    assert!(v.as_array().unwrap().iter().all(|c| c["pass"] == true));
+}
+
+#[test]
+fn a_failed_threshold_exits_one_and_a_bad_file_is_located() {
+    // A copy of the Taylor–Green case with a threshold no run can meet.
+    let dir = tmp("tg-case").join("taylor-green");
+    std::fs::create_dir_all(&dir).unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    std::fs::copy(
+        root.join("validation/taylor-green/scene.ron"),
+        dir.join("scene.ron"),
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("validate.ron"),
+        "Validate(quick: (dx: 0.1, t_end: 0.2), full: (dx: 0.1),\n checks: [(scheme: \"delta-sph\", figure: \"l1_velocity\", max: 0.0)])",
+    )
+    .unwrap();
+    let o = sph()
+        .args(["validate", "--quick", "--quiet", "--out"])
+        .arg(tmp("tg-out"))
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let table = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(1), "{table}");
+    assert!(
+        table.contains("FAIL") && table.contains("1 failed"),
+        "{table}"
+    );
+    std::fs::write(
+        dir.join("validate.ron"),
+        "Validate(quick: (dx: 0.1),\n  full: (dx: \"fine\"), checks: [])",
+    )
+    .unwrap();
+    let o = sph()
+        .args(["validate", "--quiet"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("validate.ron:2:"), "{err}");
+}

@@ -14,6 +14,7 @@
 //! )
 //! ```
 //!
+//! A check with `only: Quick` or `only: Full` belongs to that set alone.
 //! A check passes when its run reached the end time and the figure lies within
 //! `[min, max]`. Figures: the case's metrics (see [`crate::cases`]),
 //! `energy_error`, `noise_index`, and `mass_drift` (its absolute value).
@@ -24,6 +25,7 @@ use serde::{Deserialize, Serialize};
 /// The contents of `validate.ron`.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[serde(rename = "Validate")]
 pub struct ValidateSpec {
     /// Resolution and end time of the quick set.
     pub quick: Level,
@@ -64,9 +66,29 @@ pub struct Check {
     /// Where the threshold comes from.
     #[serde(default)]
     pub why: String,
+    /// Checked in one set only (`Quick` or `Full`; default: both).
+    #[serde(default)]
+    pub only: Option<Only>,
+}
+
+/// A set of checks.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Deserialize, Serialize)]
+pub enum Only {
+    /// The quick set.
+    Quick,
+    /// The full set.
+    Full,
 }
 
 impl Check {
+    /// Whether the check belongs to the quick (`true`) or full set.
+    pub fn applies(&self, quick: bool) -> bool {
+        match self.only {
+            None => true,
+            Some(Only::Quick) => quick,
+            Some(Only::Full) => !quick,
+        }
+    }
     /// The run a check needs: scheme and overrides.
     pub fn run_key(&self) -> (String, Vec<String>) {
         (self.scheme.clone(), self.set.clone())
@@ -127,10 +149,17 @@ pub fn verdict_table(v: &[Verdict]) -> String {
     );
     for x in v {
         let c = &x.check;
+        let n = |v: f64| {
+            if v != 0.0 && v.abs() < 1e-3 {
+                format!("{v:.0e}")
+            } else {
+                format!("{v}")
+            }
+        };
         let range = match (c.min, c.max) {
-            (Some(a), Some(b)) => format!("[{a}, {b}]"),
-            (Some(a), None) => format!("≥ {a}"),
-            (None, Some(b)) => format!("≤ {b}"),
+            (Some(a), Some(b)) => format!("[{}, {}]", n(a), n(b)),
+            (Some(a), None) => format!("≥ {}", n(a)),
+            (None, Some(b)) => format!("≤ {}", n(b)),
             (None, None) => "finite".into(),
         };
         md.push_str(&format!(
