@@ -5,6 +5,7 @@ mod bench;
 mod compare;
 mod presets;
 mod run;
+mod stability;
 mod validate;
 
 use clap::{Parser, Subcommand};
@@ -38,6 +39,9 @@ enum Cmd {
     /// Run validation cases and check their figures against the pass thresholds of
     /// each case's validate.ron; exit 1 when one fails.
     Validate(validate::ValidateArgs),
+    /// Sweep δ, the Mach number, the time-step coefficient and the run length per
+    /// scheme: time to blow-up, noise index and a stability map (PNG).
+    Stability(stability::StabilityArgs),
 }
 
 #[derive(Subcommand)]
@@ -80,5 +84,6 @@ fn main() -> ExitCode {
         Cmd::Bench(a) => bench::bench(a),
         Cmd::Compare(a) => compare::compare(a),
         Cmd::Validate(a) => validate::validate(a),
+        Cmd::Stability(a) => stability::stability(a),
     }
 }

@@ -200,3 +200,55 @@ fn a_failed_threshold_exits_one_and_a_bad_file_is_located() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("validate.ron:2:"), "{err}");
 }
+
+#[test]
+fn a_stability_sweep_reports_every_point_and_draws_the_map() {
+    let out = tmp("stability");
+    let o = sph()
+        .args([
+            "stability",
+            "dambreak",
+            "--schemes",
+            "molteni,ferrari",
+            "--sweeps",
+            "delta,courant",
+            "--dx",
+            "0.06",
+            "--t-end",
+            "0.3",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(out.join("stability.json")).unwrap();
+    let points: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let points = points.as_array().unwrap();
+    // Ferrari has no δ: 5 δ points for Molteni, 5 time-step points for each.
+    let count = |sweep: &str, scheme: &str| {
+        points
+            .iter()
+            .filter(|p| p["sweep"] == sweep && p["scheme"] == scheme)
+            .count()
+    };
+    assert_eq!(count("delta", "molteni"), 5);
+    assert_eq!(count("delta", "ferrari"), 0);
+    assert_eq!(count("courant", "ferrari"), 5);
+    for p in points {
+        // Every run either finished or was stopped by the time loop with a reason.
+        assert_eq!(p["stopped_cleanly"], true, "{p}");
+        let r = p["reached"].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&r), "{p}");
+        if p["status"] == "ok" {
+            assert_eq!(r, 1.0);
+        }
+    }
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        report.contains("| ferrari |") && report.contains("n/a"),
+        "{report}"
+    );
+    assert!(is_png(&out.join("stability_map.png")));
+}

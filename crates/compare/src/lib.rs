@@ -9,6 +9,7 @@ pub mod cases;
 pub mod jobs;
 pub mod plot;
 pub mod report;
+pub mod stability;
 pub mod validate;
 
 pub use cases::{Case, Curve, CurvePlot, Scores};

@@ -280,3 +280,79 @@ pub fn accuracy_vs_cost(
         .map_err(err)?;
     root.present().map_err(err)
 }
+
+/// One panel of the stability map: rows are schemes, columns the swept values,
+/// cells the fraction of the end time reached (`None`: does not apply).
+pub struct MapPanel {
+    /// Title (the sweep).
+    pub title: String,
+    /// Column labels.
+    pub columns: Vec<String>,
+    /// Row labels.
+    pub rows: Vec<String>,
+    /// `cells[row][column]`.
+    pub cells: Vec<Vec<Option<f64>>>,
+}
+
+/// Green for a finished run, red to orange by the fraction of t_end reached, grey
+/// where the sweep does not apply.
+fn reached_colour(f: Option<f64>) -> RGBColor {
+    match f {
+        None => RGBColor(225, 225, 225),
+        Some(f) if f >= 1.0 => RGBColor(110, 190, 110),
+        Some(f) => {
+            let f = f.clamp(0.0, 1.0);
+            let mix = |a: f64, b: f64| (a + (b - a) * f) as u8;
+            RGBColor(mix(200.0, 250.0), mix(40.0, 180.0), mix(40.0, 60.0))
+        }
+    }
+}
+
+/// The stability map: one panel per sweep, side by side, sharing the row labels.
+pub fn stability_map(path: &Path, title: &str, panels: &[MapPanel]) -> Result<(), String> {
+    font();
+    let rows = panels.first().map_or(0, |p| p.rows.len());
+    let cols: usize = panels.iter().map(|p| p.columns.len()).sum();
+    let (label_w, cell_w, cell_h, top, gap) = (190i32, 78i32, 30i32, 90i32, 24i32);
+    let w = label_w + cols as i32 * cell_w + panels.len() as i32 * gap + 20;
+    let h = top + rows as i32 * cell_h + 40;
+    let root = BitMapBackend::new(path, (w as u32, h as u32)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let text = |s: &str, size: i32, x: i32, y: i32| {
+        Text::new(
+            s.to_string(),
+            (x, y),
+            ("sans-serif", size).into_font().color(&BLACK),
+        )
+    };
+    root.draw(&text(title, 24, 10, 8)).map_err(err)?;
+    if let Some(p) = panels.first() {
+        for (r, name) in p.rows.iter().enumerate() {
+            let y = top + r as i32 * cell_h + 8;
+            root.draw(&text(name, 15, 10, y)).map_err(err)?;
+        }
+    }
+    let mut x = label_w;
+    for p in panels {
+        root.draw(&text(&p.title, 18, x, top - 52)).map_err(err)?;
+        for (c, label) in p.columns.iter().enumerate() {
+            let cx = x + c as i32 * cell_w;
+            root.draw(&text(label, 13, cx + 4, top - 22)).map_err(err)?;
+            for r in 0..p.rows.len() {
+                let f = p.cells.get(r).and_then(|row| row.get(c)).copied().flatten();
+                let y = top + r as i32 * cell_h;
+                let cell = [(cx, y), (cx + cell_w - 2, y + cell_h - 2)];
+                root.draw(&Rectangle::new(cell, reached_colour(f).filled()))
+                    .map_err(err)?;
+                let s = match f {
+                    None => "n/a".to_string(),
+                    Some(f) if f >= 1.0 => "ok".to_string(),
+                    Some(f) => format!("{f:.2}"),
+                };
+                root.draw(&text(&s, 13, cx + 8, y + 8)).map_err(err)?;
+            }
+        }
+        x += p.columns.len() as i32 * cell_w + gap;
+    }
+    root.present().map_err(err)
+}

@@ -1,0 +1,157 @@
+//! `sph stability`.
+
+use crate::compare::case_folder;
+use crate::{presets, run};
+use clap::Args;
+use sph_compare::stability::{grid, write, Sweep};
+use sph_compare::{run_all, Case};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+/// Arguments of `sph stability`.
+#[derive(Args)]
+pub struct StabilityArgs {
+    /// A case folder of `validation/` or a path to a folder holding `scene.ron`.
+    pub case: String,
+    /// Schemes (default: every preset that applies).
+    #[arg(long, value_delimiter = ',')]
+    pub schemes: Vec<String>,
+    /// Sweeps among delta, mach, courant, long (default: all).
+    #[arg(long, value_delimiter = ',')]
+    pub sweeps: Vec<String>,
+    /// Particle spacing (default: the coarsest of the case's quick ladder).
+    #[arg(long)]
+    pub dx: Option<f64>,
+    /// The case's quick end time (where it has one).
+    #[arg(long)]
+    pub quick: bool,
+    /// End time of the base runs.
+    #[arg(long)]
+    pub t_end: Option<f64>,
+    /// Override a field of every run. Repeatable.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Runs at the same time (default: the number of cores).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Output folder (default: out/stability/<case>/).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+fn fail(msg: impl std::fmt::Display) -> ExitCode {
+    eprintln!("error: {msg}");
+    ExitCode::from(2)
+}
+
+/// `sph stability`: exit 0 when the sweep completed (blow-ups are its results), 2
+/// on bad input, 130 when interrupted.
+pub fn stability(a: StabilityArgs) -> ExitCode {
+    let Some(folder) = case_folder(&a.case) else {
+        return fail(format!("no case `{}`", a.case));
+    };
+    let scene_file = folder.join("scene.ron");
+    let (scene0, _) = match run::load(&scene_file, "plain-wcsph", &a.set, a.t_end) {
+        Ok(x) => x,
+        Err(errs) => {
+            return fail(
+                errs.iter()
+                    .map(|e| e.to_string())
+                    .collect::<Vec<_>>()
+                    .join("\n"),
+            )
+        }
+    };
+    let case = match Case::new(&folder, &scene0) {
+        Ok(c) => c,
+        Err(e) => return fail(e),
+    };
+    let mut sweeps = Vec::new();
+    for s in &a.sweeps {
+        match Sweep::parse(s) {
+            Some(w) => sweeps.push(w),
+            None => {
+                return fail(format!(
+                    "--sweeps: `{s}`: expected delta, mach, courant or long"
+                ))
+            }
+        }
+    }
+    if sweeps.is_empty() {
+        sweeps = Sweep::ALL.to_vec();
+    }
+    let dx =
+        a.dx.unwrap_or_else(|| case.ladder(scene0.dx, true).into_iter().fold(0.0, f64::max));
+    let t_end = a.t_end.or(if a.quick { case.quick_t_end() } else { None });
+    let explicit = !a.schemes.is_empty();
+    let names: Vec<String> = if explicit {
+        a.schemes.clone()
+    } else {
+        presets::PRESETS
+            .iter()
+            .map(|(n, _)| n.to_string())
+            .collect()
+    };
+    let mut base = Vec::new();
+    for name in &names {
+        let mut set = a.set.clone();
+        set.push(format!("dx={dx:?}"));
+        match run::load(&scene_file, name, &set, t_end) {
+            Ok((scene, scheme)) => base.push((name.clone(), scene, scheme)),
+            Err(errs) if explicit => {
+                return fail(
+                    errs.iter()
+                        .map(|e| e.to_string())
+                        .collect::<Vec<_>>()
+                        .join("\n"),
+                )
+            }
+            Err(errs) => eprintln!(
+                "{name} does not apply: {}",
+                errs.first().map(|e| e.to_string()).unwrap_or_default()
+            ),
+        }
+    }
+    let (jobs, points) = grid(&sweeps, &base);
+    if jobs.is_empty() {
+        return fail("no run to do");
+    }
+    let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+    let parallel = a.jobs.unwrap_or(cores).clamp(1, jobs.len());
+    let threads = (cores / parallel).max(1);
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = stop.clone();
+        let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
+    }
+    eprintln!(
+        "{}: {} runs at dx = {dx}, {parallel} at a time",
+        case.name,
+        jobs.len()
+    );
+    let rows = run_all(&case, &jobs, parallel, threads, stop.clone(), !a.quiet);
+    let out = a
+        .out
+        .unwrap_or_else(|| PathBuf::from(format!("out/stability/{}", case.name)));
+    match write(&out, &case.name, &points, &jobs, &rows) {
+        Ok(files) => {
+            if let Ok(md) = std::fs::read_to_string(out.join("report.md")) {
+                println!("{md}");
+            }
+            for f in files {
+                println!("wrote {}", f.display());
+            }
+        }
+        Err(e) => return fail(e),
+    }
+    if stop.load(Ordering::Relaxed) {
+        ExitCode::from(130)
+    } else {
+        ExitCode::SUCCESS
+    }
+}
