@@ -160,7 +160,7 @@ pub fn compare(a: CompareArgs) -> ExitCode {
             .then(order(&x.scheme).cmp(&order(&y.scheme)))
     });
     let (primary, _) = case.primary();
-    println!("{}", sph_compare::table(&rows, primary));
+    println!("{}", sph_compare::table(&rows, &primary));
     let out = a
         .out
         .unwrap_or_else(|| PathBuf::from(format!("out/compare/{}", case.name)));

@@ -149,7 +149,17 @@ fn the_quick_validation_set_passes() {
         .unwrap();
     let table = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{table}");
-    for case in ["dambreak", "hydrostatic", "taylor-green"] {
+    for case in [
+        "dambreak",
+        "hydrostatic",
+        "taylor-green",
+        "poiseuille",
+        "couette",
+        "cavity",
+        "dambreak-buchner",
+        "lobovsky",
+        "standing-wave",
+    ] {
         assert!(table.contains(&format!("| {case} |")), "{case}: {table}");
     }
     assert!(!table.contains("FAIL"), "{table}");

@@ -9,7 +9,13 @@
 //!   solution ([`sph_solver::TaylorGreen`]);
 //! * `hydrostatic`: the largest speed of the fluid at rest over the last fifth of the
 //!   run, and the drift of the bottom pressure and of the free surface;
+//! * `couette`, `poiseuille`, `cavity`: see [`crate::flows`];
+//! * `standing-wave`: period and damping against linear theory ([`crate::standing_wave`]);
 //! * any other case folder with a `scene.ron`: the figures every run has.
+//!
+//! A case folder may also list reference curves for its probes in
+//! `references.ron` ([`crate::references`]; `dambreak-buchner`, `lobovsky`): each
+//! adds an `error_<probe>` figure and its reference to the probe's plot.
 //!
 //! Every run also gets the mass drift, the energy error and the noise index (the
 //! largest over the pressure probes). The energy error is the relative change of the
@@ -18,10 +24,13 @@
 //! inviscid dam break the fraction of the initial energy dissipated (by the scheme
 //! and the impacts). For the Taylor–Green vortex it is E_k,end / E_k,exact(t_end) − 1.
 
+use crate::flows::{self, Cavity};
+use crate::references::{self, mean_abs_error, Reference};
+use crate::standing_wave::StandingWave;
 use serde::Serialize;
-use sph_scene::{Block, Scene};
+use sph_scene::{Block, Probe, Scene};
 use sph_solver::metrics::{front_error, pressure_noise, read_reference};
-use sph_solver::{hydrostatic_scales, Recorder, RestFigures, TaylorGreen};
+use sph_solver::{hydrostatic_scales, ChannelFlow, Recorder, RestFigures, TaylorGreen};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -63,14 +72,17 @@ pub struct CurvePlot {
     pub log_y: bool,
     /// Points beyond this abscissa are not drawn.
     pub x_max: Option<f64>,
-    /// Reference points and their label, if any.
-    pub reference: Option<(String, Vec<(f64, f64)>)>,
+    /// Reference curves: label and points.
+    pub references: Vec<(String, Vec<(f64, f64)>)>,
 }
 
 enum Kind {
     DamBreak { reference: Vec<(f64, f64)>, l: f64 },
     TaylorGreen,
     Hydrostatic,
+    Channel { flow: ChannelFlow, y0: f64 },
+    Cavity(Box<Cavity>),
+    Wave(StandingWave),
     Generic,
 }
 
@@ -81,6 +93,7 @@ pub struct Case {
     /// The folder.
     pub folder: PathBuf,
     kind: Kind,
+    references: Vec<Reference>,
 }
 
 /// Width of the first box of fluid (the column of a dam break).
@@ -111,12 +124,21 @@ impl Case {
             }
             "taylor-green" => Kind::TaylorGreen,
             "hydrostatic" => Kind::Hydrostatic,
+            "couette" | "poiseuille" => {
+                let (flow, y0) = flows::channel(&name, scene)?;
+                Kind::Channel { flow, y0 }
+            }
+            "cavity" => Kind::Cavity(Box::new(Cavity::new(folder, scene)?)),
+            "standing-wave" => Kind::Wave(StandingWave::new(scene)?),
             _ => Kind::Generic,
         };
+        let probes: Vec<&str> = scene.probes.iter().map(|p| p.name()).collect();
+        let references = references::load(folder, &probes)?;
         Ok(Case {
             name,
             folder: folder.to_path_buf(),
             kind,
+            references,
         })
     }
 
@@ -127,6 +149,15 @@ impl Case {
             (Kind::DamBreak { .. }, true) => vec![0.04],
             (Kind::TaylorGreen, false) => vec![0.04, 0.02],
             (Kind::TaylorGreen, true) => vec![0.04],
+            (Kind::Channel { .. } | Kind::Cavity(_), false) => vec![scene_dx, 0.5 * scene_dx],
+            (Kind::Channel { .. }, true) => vec![scene_dx],
+            (Kind::Wave(_), false) => vec![scene_dx, 0.5 * scene_dx],
+            (Kind::Wave(_), true) => vec![scene_dx],
+            // Cases scored against reference curves (the dam breaks with pressure data).
+            (Kind::Generic, false) if !self.references.is_empty() => {
+                vec![scene_dx, 0.5 * scene_dx]
+            }
+            (Kind::Generic, true) if !self.references.is_empty() => vec![scene_dx],
             (_, false) => vec![scene_dx],
             (_, true) => vec![2.0 * scene_dx],
         }
@@ -137,39 +168,74 @@ impl Case {
         match self.kind {
             // Long enough for the front (T ≤ 3.1 is t ≤ 0.7 s) and the first impact.
             Kind::DamBreak { .. } => Some(1.2),
-            Kind::TaylorGreen => None,
-            Kind::Hydrostatic => None,
-            Kind::Generic => None,
+            _ => None,
+        }
+    }
+
+    /// An observer for one run: channel flows keep every snapshot (their start-up
+    /// is scored at each), the others only the latest.
+    pub fn recorder(&self) -> Recorder {
+        Recorder {
+            keep_history: matches!(self.kind, Kind::Channel { .. }),
+            ..Recorder::default()
         }
     }
 
     /// The figure on the accuracy axis of the accuracy-versus-cost plot, and its label.
-    pub fn primary(&self) -> (&'static str, &'static str) {
-        match self.kind {
+    pub fn primary(&self) -> (String, String) {
+        let (m, l) = match self.kind {
             Kind::DamBreak { .. } => ("front_error", "surge-front mean |ΔZ| (T ≤ 3.1)"),
             Kind::TaylorGreen => ("l1_velocity", "L1 velocity error at t_end"),
             Kind::Hydrostatic => ("max_speed", "max speed / √(gH), last fifth"),
-            Kind::Generic => ("energy_error_abs", "|energy error|"),
-        }
+            Kind::Channel { .. } => ("l1_velocity", "L1 velocity error / V at t_end"),
+            Kind::Cavity(_) => ("centreline_error", "centre-line velocity error / U"),
+            Kind::Wave(_) => ("period_error", "|T − T_linear| / T_linear"),
+            Kind::Generic => match self.references.first() {
+                Some(r) => {
+                    return (
+                        r.metric.clone(),
+                        format!("mean |Δ| at {} vs {}", r.probe, r.label),
+                    )
+                }
+                None => ("energy_error_abs", "|energy error|"),
+            },
+        };
+        (m.to_string(), l.to_string())
     }
 
     /// The curve plots of the case.
     pub fn plots(&self, scene: &Scene) -> Vec<CurvePlot> {
-        let pressure = |name: &str| CurvePlot {
-            curve: name.to_string(),
-            title: format!("{}: pressure at {name}", self.name),
-            x_label: "t √(g/H)".into(),
-            y_label: "p / (ρ0 g H)".into(),
-            log_y: false,
-            x_max: None,
-            reference: None,
+        let refs = |name: &str| -> Vec<(String, Vec<(f64, f64)>)> {
+            self.references
+                .iter()
+                .filter(|r| r.probe == name)
+                .map(|r| (r.label.clone(), r.points.clone()))
+                .collect()
         };
+        // Pressure probes, and water-height probes that have a reference.
         let probes = || {
             scene
                 .probes
                 .iter()
-                .filter(|p| matches!(p, sph_scene::Probe::Pressure { .. }))
-                .map(|p| pressure(p.name()))
+                .filter_map(|p| {
+                    let name = p.name();
+                    let (what, unit) = match p {
+                        Probe::Pressure { .. } => ("pressure", "p / (ρ0 g H)"),
+                        Probe::WaterHeight { .. } if !refs(name).is_empty() => {
+                            ("water height", "h / H")
+                        }
+                        _ => return None,
+                    };
+                    Some(CurvePlot {
+                        curve: name.to_string(),
+                        title: format!("{}: {what} at {name}", self.name),
+                        x_label: "t √(g/H)".into(),
+                        y_label: unit.into(),
+                        log_y: false,
+                        x_max: None,
+                        references: refs(name),
+                    })
+                })
                 .collect::<Vec<_>>()
         };
         match &self.kind {
@@ -182,7 +248,7 @@ impl Case {
                     log_y: false,
                     // The front reaches the far wall (Z = 4) at T ≈ 3.
                     x_max: Some(3.6),
-                    reference: Some(("Koshizuka & Oka 1996".into(), reference.clone())),
+                    references: vec![("Koshizuka & Oka 1996".into(), reference.clone())],
                 }];
                 v.extend(probes());
                 v
@@ -203,9 +269,12 @@ impl Case {
                     y_label: "E_k / E_k(0)".into(),
                     log_y: true,
                     x_max: None,
-                    reference: Some(("exact e^(2bt)".into(), pts)),
+                    references: vec![("exact e^(2bt)".into(), pts)],
                 }]
             }
+            Kind::Channel { flow, .. } => flows::channel_plots(&self.name, flow, scene),
+            Kind::Cavity(c) => c.plots(),
+            Kind::Wave(w) => w.plots(scene),
             Kind::Hydrostatic | Kind::Generic => probes(),
         }
     }
@@ -227,17 +296,29 @@ impl Case {
         let hs = hydrostatic_scales(scene);
         if let Some(sc) = &hs {
             for p in &scene.probes {
-                if let sph_scene::Probe::Pressure { name, .. } = p {
-                    if let Some(v) = rec.probe(name) {
-                        s.curves.push(Curve {
-                            name: name.clone(),
-                            points: t
-                                .iter()
-                                .zip(&v)
-                                .map(|(t, p)| (t / sc.time, p / sc.pressure))
-                                .collect(),
-                        });
+                let has_reference = self.references.iter().any(|r| r.probe == p.name());
+                let unit = match p {
+                    Probe::Pressure { .. } => sc.pressure,
+                    // Water heights are plotted against their data only (the
+                    // standing wave scores its own `eta` curve).
+                    Probe::WaterHeight { .. } if has_reference => sc.height,
+                    _ => continue,
+                };
+                if let Some(v) = rec.probe(p.name()) {
+                    let points: Vec<(f64, f64)> = t
+                        .iter()
+                        .zip(&v)
+                        .map(|(t, q)| (t / sc.time, q / unit))
+                        .collect();
+                    for r in self.references.iter().filter(|r| r.probe == p.name()) {
+                        if let Some(e) = mean_abs_error(&points, &r.points) {
+                            s.metrics.insert(r.metric.clone(), e);
+                        }
                     }
+                    s.curves.push(Curve {
+                        name: p.name().to_string(),
+                        points,
+                    });
                 }
             }
         }
@@ -296,6 +377,14 @@ impl Case {
                     }
                 }
             }
+            Kind::Channel { flow, y0 } => {
+                // The body force of the Poiseuille flow does work on the periodic
+                // fluid: the mechanical energy is not a conserved figure here.
+                s.energy_error = None;
+                flows::score_channel(flow, *y0, scene, rec, &mut s)
+            }
+            Kind::Cavity(c) => c.score(scene, rec, &mut s),
+            Kind::Wave(w) => w.score(rec, &mut s),
             Kind::Generic => {
                 if let Some(e) = s.energy_error {
                     s.metrics.insert("energy_error_abs".into(), e.abs());

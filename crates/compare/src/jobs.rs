@@ -115,7 +115,7 @@ fn run_one(case: &Case, job: &Job, threads: usize, stop: Arc<AtomicBool>, p: &At
         cost_share: BTreeMap::new(),
     };
     let mut tracker = Tracker {
-        rec: Recorder::default(),
+        rec: case.recorder(),
         t_end: job.scene.t_end,
         progress: p,
     };

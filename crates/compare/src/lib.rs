@@ -6,10 +6,13 @@
 //! thresholds. The `sph compare` and `sph validate` commands are thin layers over this.
 
 pub mod cases;
+pub mod flows;
 pub mod jobs;
 pub mod plot;
+pub mod references;
 pub mod report;
 pub mod stability;
+pub mod standing_wave;
 pub mod validate;
 
 pub use cases::{Case, Curve, CurvePlot, Scores};

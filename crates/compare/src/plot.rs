@@ -101,7 +101,7 @@ pub fn curves(
     let all = lines
         .iter()
         .flat_map(|(_, p)| p.iter())
-        .chain(plot.reference.iter().flat_map(|(_, p)| p.iter()))
+        .chain(plot.references.iter().flat_map(|(_, p)| p.iter()))
         .filter(keep)
         .map(|&(x, y)| (x, ty(y)));
     let Some(((x0, x1), (y0, y1))) = bounds(all) else {
@@ -152,26 +152,32 @@ pub fn curves(
             mesh.x_desc(&plot.x_label).y_desc(&plot.y_label);
         }
         mesh.draw().map_err(err)?;
-        if let Some((label, pts)) = &plot.reference {
+        for (r, (label, pts)) in plot.references.iter().enumerate() {
+            // The first reference black, further ones grey.
+            let ink = if r == 0 {
+                BLACK
+            } else {
+                RGBColor(120, 120, 120)
+            };
             let series = pts.iter().filter(keep).map(|&(x, y)| (x, ty(y)));
             let ann = chart
                 .draw_series(if pts.len() <= 40 {
                     series
                         .map(|p| {
-                            Circle::new(p, if small { 4 } else { 6 }, BLACK.stroke_width(2))
+                            Circle::new(p, if small { 4 } else { 6 }, ink.stroke_width(2))
                                 .into_dyn()
                         })
                         .collect::<Vec<_>>()
                 } else {
                     vec![
-                        PathElement::new(series.collect::<Vec<_>>(), BLACK.stroke_width(3))
+                        PathElement::new(series.collect::<Vec<_>>(), ink.stroke_width(3))
                             .into_dyn(),
                     ]
                 })
                 .map_err(err)?;
             if !small {
-                ann.label(label).legend(|(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(3))
+                ann.label(label).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], ink.stroke_width(3))
                 });
             }
         }

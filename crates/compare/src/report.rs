@@ -239,6 +239,7 @@ pub fn write(
 ) -> Result<(Vec<PathBuf>, Vec<String>), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let (primary, label) = case.primary();
+    let (primary, label) = (primary.as_str(), label.as_str());
     let front = pareto(rows, primary);
     let mut files = Vec::new();
     let mut warnings = Vec::new();

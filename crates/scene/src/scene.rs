@@ -193,6 +193,21 @@ pub enum Velocity {
         /// Amplitude U.
         u: f64,
     },
+    /// Linear standing gravity wave η = a cos(kx) sin(ωt) over a flat bottom, at
+    /// t = 0 (flat surface, largest velocity): u = −aω cosh(k y′)/sinh(kh) sin kx,
+    /// v = aω sinh(k y′)/sinh(kh) cos kx, y′ = y − bottom, ω² = g k tanh(kh), with
+    /// g the magnitude of the scene's gravity (2D).
+    StandingWave {
+        /// Surface amplitude a.
+        amplitude: f64,
+        /// Wavenumber k (π/L for the fundamental mode of a tank of length L).
+        wavenumber: f64,
+        /// Still-water depth h.
+        depth: f64,
+        /// Height of the bottom.
+        #[serde(default)]
+        bottom: f64,
+    },
 }
 
 /// Initial pressure fields.
@@ -223,12 +238,17 @@ pub enum Wall {
         #[serde(default = "default_true")]
         open_top: bool,
     },
-    /// Solid obstacle [min, max], filled with wall particles.
+    /// Solid block [min, max] filled with wall particles: an obstacle, a channel
+    /// plate or a cavity lid.
     Block {
         /// Lower corner.
         min: Vec<f64>,
         /// Upper corner.
         max: Vec<f64>,
+        /// Prescribed velocity u_w of the wall (default: at rest). The wall does not
+        /// move: u_w is the velocity the fluid sees (a sliding plate or lid).
+        #[serde(default)]
+        velocity: Option<Vec<f64>>,
     },
 }
 

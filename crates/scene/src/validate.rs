@@ -203,6 +203,27 @@ pub fn validate(
             Velocity::TaylorGreen { .. } => c.check(dim == 2, &format!("{p}.velocity"), || {
                 "the Taylor–Green field is two-dimensional".into()
             }),
+            Velocity::StandingWave {
+                amplitude,
+                wavenumber,
+                depth,
+                ..
+            } => {
+                c.check(dim == 2 && has_gravity, &format!("{p}.velocity"), || {
+                    "the standing wave is two-dimensional and needs a Gravity body force".into()
+                });
+                c.positive(
+                    *wavenumber,
+                    &format!("{p}.velocity.wavenumber"),
+                    "wavenumber",
+                );
+                c.positive(*depth, &format!("{p}.velocity.depth"), "depth");
+                c.check(
+                    amplitude.is_finite(),
+                    &format!("{p}.velocity.amplitude"),
+                    || "expected a finite amplitude".into(),
+                );
+            }
             Velocity::Zero => {}
         }
         if let InitialPressure::Hydrostatic = pres {
@@ -216,7 +237,12 @@ pub fn validate(
         let p = format!("walls[{k}]");
         let (min, max, thick) = match w {
             Wall::Tank { min, max, .. } => (min, max, layers),
-            Wall::Block { min, max } => (min, max, 0.0),
+            Wall::Block { min, max, velocity } => {
+                if let Some(v) = velocity {
+                    c.vector(v, dim, &format!("{p}.velocity"));
+                }
+                (min, max, 0.0)
+            }
         };
         if !(c.vector(min, dim, &format!("{p}.min")) & c.vector(max, dim, &format!("{p}.max")))
             || !dom_ok

@@ -9,6 +9,7 @@
 //!   scheme in Rust code (see `examples/`).
 
 mod assemble;
+pub mod channel_flows;
 pub mod metrics;
 pub mod probes;
 pub mod recorder;
@@ -18,6 +19,7 @@ pub mod simulation;
 pub mod slots;
 pub mod taylor_green;
 
+pub use channel_flows::ChannelFlow;
 pub use probes::{hydrostatic_scales, Diagnostics, HydrostaticScales, ProbeSet};
 pub use recorder::{FluidFields, Recorder, RestFigures};
 pub use runner::{run, Observer, Outcome, RunSettings, Snapshot, Status, TimeStep};

@@ -12,6 +12,10 @@ pub struct Recorder {
     pub rows: Vec<Diagnostics>,
     /// Fluid particles of the latest snapshot.
     pub last: Option<FluidFields>,
+    /// Keep every snapshot in [`Recorder::history`], not only the latest.
+    pub keep_history: bool,
+    /// Every snapshot, in time order, when [`Recorder::keep_history`] is set.
+    pub history: Vec<FluidFields>,
 }
 
 /// Positions, velocities and pressures of the fluid particles at one time (x, y, z
@@ -45,6 +49,9 @@ impl<D: Dim> Observer<D> for Recorder {
                 f.u.push(D::to_xyz(s.state.u[i]));
                 f.p.push(s.state.p[i]);
             }
+        }
+        if self.keep_history {
+            self.history.push(f.clone());
         }
         self.last = Some(f);
         Ok(())

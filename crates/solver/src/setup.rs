@@ -95,7 +95,7 @@ fn lattice<D: Dim>(lo: &[f64], hi: &[f64], dx: f64, mut f: impl FnMut(D::V)) {
     }
 }
 
-fn velocity_at<D: Dim>(v: &Velocity, x: D::V) -> D::V {
+fn velocity_at<D: Dim>(v: &Velocity, x: D::V, g: f64) -> D::V {
     match v {
         Velocity::Zero => D::V::ZERO,
         Velocity::Uniform(u) => D::from_slice(u),
@@ -112,6 +112,20 @@ fn velocity_at<D: Dim>(v: &Velocity, x: D::V) -> D::V {
             let mut v = D::V::ZERO;
             v.set(0, -u * px.cos() * py.sin());
             v.set(1, u * px.sin() * py.cos());
+            v
+        }
+        &Velocity::StandingWave {
+            amplitude: a,
+            wavenumber: k,
+            depth: h,
+            bottom,
+        } => {
+            let omega = (g * k * (k * h).tanh()).sqrt();
+            let (kx, ky) = (k * x.get(0), k * (x.get(1) - bottom));
+            let s = a * omega / (k * h).sinh();
+            let mut v = D::V::ZERO;
+            v.set(0, -s * ky.cosh() * kx.sin());
+            v.set(1, s * ky.sinh() * kx.cos());
             v
         }
     }
@@ -140,7 +154,7 @@ pub fn particles<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> ParticleSet<D> {
         |x: D::V, lo: &[f64], hi: &[f64]| (0..D::N).all(|a| x.get(a) >= lo[a] && x.get(a) <= hi[a]);
     let in_obstacle = |x: D::V| {
         scene.walls.iter().any(|w| match w {
-            Wall::Block { min, max } => in_box(x, min, max),
+            Wall::Block { min, max, .. } => in_box(x, min, max),
             _ => false,
         })
     };
@@ -154,7 +168,7 @@ pub fn particles<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> ParticleSet<D> {
             set.push(
                 Kind::Fluid,
                 x,
-                velocity_at::<D>(vel, x),
+                velocity_at::<D>(vel, x, g.norm2().sqrt()),
                 rho,
                 eos.pressure(rho),
                 rho * vol,
@@ -207,15 +221,8 @@ pub fn particles<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> ParticleSet<D> {
     let layers = sph_scene::wall_layers(scene, scheme) as f64 * dx;
     let up = D::N - 1;
     // Wall particles start at rest at ρ0; the wall pre-pass sets their p and ρ.
-    let add_wall = |set: &mut ParticleSet<D>, x: D::V| {
-        set.push(
-            Kind::Wall,
-            x,
-            D::V::ZERO,
-            rho0,
-            eos.pressure(rho0),
-            rho0 * vol,
-        )
+    let add_wall = |set: &mut ParticleSet<D>, x: D::V, u: D::V| {
+        set.push(Kind::Wall, x, u, rho0, eos.pressure(rho0), rho0 * vol)
     };
     for w in &scene.walls {
         match w {
@@ -227,12 +234,13 @@ pub fn particles<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> ParticleSet<D> {
                 }
                 lattice::<D>(&lo, &hi, dx, |x| {
                     if !in_box(x, min, max) {
-                        add_wall(&mut set, x);
+                        add_wall(&mut set, x, D::V::ZERO);
                     }
                 });
             }
-            Wall::Block { min, max } => {
-                lattice::<D>(min, max, dx, |x| add_wall(&mut set, x));
+            Wall::Block { min, max, velocity } => {
+                let u = velocity.as_deref().map_or(D::V::ZERO, D::from_slice);
+                lattice::<D>(min, max, dx, |x| add_wall(&mut set, x, u));
             }
         }
     }
