@@ -159,6 +159,8 @@ fn the_quick_validation_set_passes() {
         "dambreak-buchner",
         "lobovsky",
         "standing-wave",
+        "elliptic-drop",
+        "oscillating-drop",
     ] {
         assert!(table.contains(&format!("| {case} |")), "{case}: {table}");
     }

@@ -11,6 +11,7 @@
 //!   run, and the drift of the bottom pressure and of the free surface;
 //! * `couette`, `poiseuille`, `cavity`: see [`crate::flows`];
 //! * `standing-wave`: period and damping against linear theory ([`crate::standing_wave`]);
+//! * `elliptic-drop`, `oscillating-drop`: semi-axes against their ODEs ([`crate::drops`]);
 //! * any other case folder with a `scene.ron`: the figures every run has.
 //!
 //! A case folder may also list reference curves for its probes in
@@ -24,13 +25,14 @@
 //! inviscid dam break the fraction of the initial energy dissipated (by the scheme
 //! and the impacts). For the Taylor–Green vortex it is E_k,end / E_k,exact(t_end) − 1.
 
+use crate::drops;
 use crate::flows::{self, Cavity};
 use crate::references::{self, mean_abs_error, Reference};
 use crate::standing_wave::StandingWave;
 use serde::Serialize;
 use sph_scene::{Block, Probe, Scene};
 use sph_solver::metrics::{front_error, pressure_noise, read_reference};
-use sph_solver::{hydrostatic_scales, ChannelFlow, Recorder, RestFigures, TaylorGreen};
+use sph_solver::{hydrostatic_scales, ChannelFlow, FreeDrop, Recorder, RestFigures, TaylorGreen};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -83,6 +85,7 @@ enum Kind {
     Channel { flow: ChannelFlow, y0: f64 },
     Cavity(Box<Cavity>),
     Wave(StandingWave),
+    Drop(FreeDrop),
     Generic,
 }
 
@@ -130,6 +133,7 @@ impl Case {
             }
             "cavity" => Kind::Cavity(Box::new(Cavity::new(folder, scene)?)),
             "standing-wave" => Kind::Wave(StandingWave::new(scene)?),
+            "elliptic-drop" | "oscillating-drop" => Kind::Drop(drops::drop_of(&name, scene)?),
             _ => Kind::Generic,
         };
         let probes: Vec<&str> = scene.probes.iter().map(|p| p.name()).collect();
@@ -153,6 +157,8 @@ impl Case {
             (Kind::Channel { .. }, true) => vec![scene_dx],
             (Kind::Wave(_), false) => vec![scene_dx, 0.5 * scene_dx],
             (Kind::Wave(_), true) => vec![scene_dx],
+            (Kind::Drop(_), false) => vec![scene_dx, 0.5 * scene_dx],
+            (Kind::Drop(_), true) => vec![scene_dx],
             // Cases scored against reference curves (the dam breaks with pressure data).
             (Kind::Generic, false) if !self.references.is_empty() => {
                 vec![scene_dx, 0.5 * scene_dx]
@@ -172,11 +178,11 @@ impl Case {
         }
     }
 
-    /// An observer for one run: channel flows keep every snapshot (their start-up
-    /// is scored at each), the others only the latest.
+    /// An observer for one run: channel flows and drops keep every snapshot (they
+    /// are scored at each), the others only the latest.
     pub fn recorder(&self) -> Recorder {
         Recorder {
-            keep_history: matches!(self.kind, Kind::Channel { .. }),
+            keep_history: matches!(self.kind, Kind::Channel { .. } | Kind::Drop(_)),
             ..Recorder::default()
         }
     }
@@ -190,6 +196,7 @@ impl Case {
             Kind::Channel { .. } => ("l1_velocity", "L1 velocity error / V at t_end"),
             Kind::Cavity(_) => ("centreline_error", "centre-line velocity error / U"),
             Kind::Wave(_) => ("period_error", "|T − T_linear| / T_linear"),
+            Kind::Drop(_) => ("semi_axis_error", "largest semi-axis error / R"),
             Kind::Generic => match self.references.first() {
                 Some(r) => {
                     return (
@@ -275,6 +282,7 @@ impl Case {
             Kind::Channel { flow, .. } => flows::channel_plots(&self.name, flow, scene),
             Kind::Cavity(c) => c.plots(),
             Kind::Wave(w) => w.plots(scene),
+            Kind::Drop(d) => drops::plots(&self.name, d, scene),
             Kind::Hydrostatic | Kind::Generic => probes(),
         }
     }
@@ -385,6 +393,7 @@ impl Case {
             }
             Kind::Cavity(c) => c.score(scene, rec, &mut s),
             Kind::Wave(w) => w.score(rec, &mut s),
+            Kind::Drop(d) => drops::score(d, scene, rec, &mut s),
             Kind::Generic => {
                 if let Some(e) = s.energy_error {
                     s.metrics.insert("energy_error_abs".into(), e.abs());

@@ -6,6 +6,7 @@
 //! thresholds. The `sph compare` and `sph validate` commands are thin layers over this.
 
 pub mod cases;
+pub mod drops;
 pub mod flows;
 pub mod jobs;
 pub mod plot;

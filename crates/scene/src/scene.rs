@@ -223,6 +223,13 @@ pub enum InitialPressure {
         /// Amplitude U.
         u: f64,
     },
+    /// p = peak (1 − Σ_a ((x_a − c_a)/s_a)²), c and s the block's centre and
+    /// semi-axes (a box: its half-sides): the pressure of a rotating or
+    /// stretching drop (Monaghan 1994; Monaghan & Rafiee 2013).
+    Paraboloid {
+        /// Pressure at the centre.
+        peak: f64,
+    },
 }
 
 /// Solid walls.

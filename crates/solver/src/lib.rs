@@ -10,6 +10,7 @@
 
 mod assemble;
 pub mod channel_flows;
+pub mod drops;
 pub mod metrics;
 pub mod probes;
 pub mod recorder;
@@ -20,6 +21,7 @@ pub mod slots;
 pub mod taylor_green;
 
 pub use channel_flows::ChannelFlow;
+pub use drops::{DropState, FreeDrop};
 pub use probes::{hydrostatic_scales, Diagnostics, HydrostaticScales, ProbeSet};
 pub use recorder::{FluidFields, Recorder, RestFigures};
 pub use runner::{run, Observer, Outcome, RunSettings, Snapshot, Status, TimeStep};

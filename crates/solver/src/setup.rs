@@ -131,8 +131,24 @@ fn velocity_at<D: Dim>(v: &Velocity, x: D::V, g: f64) -> D::V {
     }
 }
 
-fn pressure_at<D: Dim>(p: &InitialPressure, x: D::V, top: D::V, g: D::V, rho0: f64) -> f64 {
+/// The initial pressure at `x` of a block with free surface `top` (hydrostatic)
+/// and centre and semi-axes `shape` (paraboloid).
+fn pressure_at<D: Dim>(
+    p: &InitialPressure,
+    x: D::V,
+    top: D::V,
+    shape: (D::V, D::V),
+    g: D::V,
+    rho0: f64,
+) -> f64 {
     match p {
+        InitialPressure::Paraboloid { peak } => {
+            let (c, s) = shape;
+            let r2: f64 = (0..D::N)
+                .map(|a| ((x.get(a) - c.get(a)) / s.get(a)).powi(2))
+                .sum();
+            peak * (1.0 - r2)
+        }
         InitialPressure::Zero => 0.0,
         InitialPressure::Hydrostatic => (rho0 * g.dot(x - top)).max(0.0),
         InitialPressure::TaylorGreen { u } => {
@@ -159,11 +175,11 @@ pub fn particles<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> ParticleSet<D> {
         })
     };
     for b in &scene.blocks {
-        let mut add = |x: D::V, vel: &Velocity, pres: &InitialPressure, top: D::V| {
+        let mut add = |x: D::V, vel: &Velocity, pres: &InitialPressure, top: D::V, shape| {
             if in_obstacle(x) {
                 return;
             }
-            let p = pressure_at::<D>(pres, x, top, g, rho0);
+            let p = pressure_at::<D>(pres, x, top, shape, g, rho0);
             let rho = eos.density(p + eos.pressure(rho0));
             set.push(
                 Kind::Fluid,
@@ -186,7 +202,9 @@ pub fn particles<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> ParticleSet<D> {
                 for a in 0..D::N {
                     top.set(a, if g.get(a) < 0.0 { max[a] } else { min[a] });
                 }
-                lattice::<D>(min, max, dx, |x| add(x, velocity, pressure, top));
+                let (lo, hi) = (D::from_slice(min), D::from_slice(max));
+                let shape = ((lo + hi) * 0.5, (hi - lo) * 0.5);
+                lattice::<D>(min, max, dx, |x| add(x, velocity, pressure, top, shape));
             }
             Block::Ellipse {
                 centre,
@@ -212,7 +230,7 @@ pub fn particles<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> ParticleSet<D> {
                         .map(|a| ((x.get(a) - c.get(a)) / semi_axes[a]).powi(2))
                         .sum();
                     if r <= 1.0 {
-                        add(x, velocity, pressure, top);
+                        add(x, velocity, pressure, top, (c, D::from_slice(semi_axes)));
                     }
                 });
             }
