@@ -29,3 +29,24 @@ schemes:
 # Every preset on a validation case (hydrostatic | dambreak), table written to validation/CASE/results.md
 study CASE:
     cargo run --release -p sph-solver --example diffusion_study -- {{CASE}} --write
+
+# Cost per particle-step from 10⁴ to 10⁶ particles (2D dam break) and 10⁵ in 3D,
+# 1 and 2 threads, timed from rest (JSON lines in out/bench/scaling.jsonl)
+bench-scaling:
+    cargo build --release -p sph-cli
+    mkdir -p out/bench
+    rm -f out/bench/scaling.jsonl
+    ./target/release/sph bench --set dx=0.0155 --warmup 0 --steps 400 --json >> out/bench/scaling.jsonl
+    ./target/release/sph bench --set dx=0.0047 --warmup 0 --steps 60 --json >> out/bench/scaling.jsonl
+    ./target/release/sph bench --set dx=0.00143 --warmup 0 --steps 8 --json >> out/bench/scaling.jsonl
+    ./target/release/sph bench validation/dambreak-3d/scene.ron --set dx=0.013 --warmup 0 --steps 30 --json >> out/bench/scaling.jsonl
+
+# criterion micro-benchmarks: kernel, neighbour search, fused pair pass
+micro-bench:
+    cargo bench -p sph-kernels --bench kernel
+    cargo bench -p sph-neighbours --bench neighbour_search
+    cargo bench -p sph-solver --bench pair_pass
+
+# PySPH's dam_break_2d and ours side by side, 1 thread (installs PySPH in out/peers/venv)
+peers *ARGS:
+    python3 validation/peers/pysph_dambreak.py {{ARGS}}

@@ -152,30 +152,45 @@ impl<D: Dim> State<D> {
         }
     }
 
-    /// Applies the permutation `order` (new index k holds old particle `order[k]`),
-    /// using `scratch` as buffer so that no allocation happens once it has the right size.
-    pub fn permute(&mut self, order: &[u32], scratch: &mut State<D>) {
-        scratch.clone_from_state(self);
-        self.par_chunks_mut().for_each(|(o, s)| {
-            for k in 0..s.x.len() {
-                let j = order[o + k] as usize;
-                s.x[k] = scratch.x[j];
-                s.u[k] = scratch.u[j];
-                s.rho[k] = scratch.rho[j];
-                s.p[k] = scratch.p[j];
-                s.m[k] = scratch.m[j];
-            }
-        });
+    /// Applies the permutation `order` (new index k holds old particle `order[k]`)
+    /// in place (see [`permute_in_place`]); `done` is its reusable bit set.
+    pub fn permute(&mut self, order: &[u32], done: &mut Vec<u64>) {
+        permute_in_place(&mut self.x, order, done);
+        permute_in_place(&mut self.u, order, done);
+        permute_in_place(&mut self.rho, order, done);
+        permute_in_place(&mut self.p, order, done);
+        permute_in_place(&mut self.m, order, done);
     }
 }
 
-/// Applies `order` to any per-particle array, through `scratch`.
-pub fn permute_vec<T: Copy + Send + Sync>(v: &mut [T], order: &[u32], scratch: &mut Vec<T>) {
-    scratch.clear();
-    scratch.extend_from_slice(v);
-    v.par_iter_mut()
-        .zip(order.par_iter())
-        .for_each(|(dst, &j)| *dst = scratch[j as usize]);
+/// Applies `order` (new index k holds old element `order[k]`) to `v` in place by
+/// following the permutation's cycles: no copy of the array, one bit per element
+/// in `done` (reused, so that no allocation happens once it has the right size).
+/// Serial; cheap for the near-identity orders of a cell re-sort, whose cycles are
+/// short and local.
+pub fn permute_in_place<T: Copy>(v: &mut [T], order: &[u32], done: &mut Vec<u64>) {
+    let n = v.len();
+    assert_eq!(order.len(), n, "permutation of another length");
+    done.clear();
+    done.resize(n.div_ceil(64), 0);
+    for start in 0..n {
+        if (done[start / 64] >> (start % 64)) & 1 == 1 {
+            continue;
+        }
+        let first = v[start];
+        let mut k = start;
+        loop {
+            done[k / 64] |= 1 << (k % 64);
+            let src = order[k] as usize;
+            if src == start {
+                v[k] = first;
+                break;
+            }
+            // v[src] is still the old value: the cycle writes k before src.
+            v[k] = v[src];
+            k = src;
+        }
+    }
 }
 
 #[cfg(test)]
@@ -197,10 +212,29 @@ mod tests {
             );
         }
         let order: Vec<u32> = (0..3000u32).rev().collect();
-        let mut scratch = State::default();
-        s.permute(&order, &mut scratch);
+        let mut done = Vec::new();
+        s.permute(&order, &mut done);
         assert_eq!(s.x[0], DVec2::splat(2999.0));
         assert_eq!(s.u[1], DVec2::X * 2998.0);
         assert_eq!((s.rho[2], s.p[2]), (2997.0, 2.0 * 2997.0));
+    }
+
+    proptest::proptest! {
+        /// In-place cycle following gives the gather new[k] = old[order[k]] for any
+        /// permutation, including near-identity ones with long and short cycles.
+        #[test]
+        fn in_place_permutation_is_the_gather(
+            keys in proptest::collection::vec(0u32..1000, 1..400),
+        ) {
+            // A permutation: the indices sorted by random keys (ties by index).
+            let mut order: Vec<u32> = (0..keys.len() as u32).collect();
+            order.sort_by_key(|&k| (keys[k as usize], k));
+            let old: Vec<u64> = (0..keys.len() as u64).map(|k| 7 * k + 3).collect();
+            let want: Vec<u64> = order.iter().map(|&j| old[j as usize]).collect();
+            let mut v = old.clone();
+            let mut done = vec![u64::MAX; 3];
+            permute_in_place(&mut v, &order, &mut done);
+            proptest::prop_assert_eq!(v, want);
+        }
     }
 }

@@ -11,6 +11,7 @@
 mod assemble;
 pub mod channel_flows;
 pub mod drops;
+pub mod memory;
 pub mod metrics;
 pub mod probes;
 pub mod recorder;
@@ -325,8 +326,45 @@ pub struct BenchResult {
     pub walls_seconds: f64,
     /// Seconds in the renormalisation pre-pass.
     pub renormalisation_seconds: f64,
+    /// Seconds in the free-surface detection and shifting pre-passes.
+    pub shifting_seconds: f64,
     /// Seconds in the fused pair pass.
     pub pairs_seconds: f64,
+    /// Seconds outside the timed stages: time-step bound, integrator updates, EOS.
+    pub other_seconds: f64,
+    /// Peak resident memory of the simulation in its time loop, per particle
+    /// (bytes): the process's high-water mark over the warm-up and timed steps
+    /// (reset after the build) minus its resident size before the build (`None`
+    /// where the OS does not report it).
+    pub peak_bytes_per_particle: Option<f64>,
+}
+
+/// One step of a preset simulation as `sph run` takes it (time-step bound,
+/// integrator, filters and checks after the step), without output; evaluates the
+/// initial rates.
+pub fn stepper<D: Dim, K: Kernel>(
+    scene: &Scene,
+    scheme: &SchemeSpec,
+    sim: &mut Simulation<D, K, StandardTerms<D>>,
+) -> impl FnMut(&mut Simulation<D, K, StandardTerms<D>>) {
+    use sph_core::System;
+    let settings = run_settings(
+        scene,
+        scheme,
+        sim.terms.dt_bound(),
+        Arc::new(AtomicBool::new(false)),
+    );
+    let mut integrator = Integrator::<D>::new(scheme.integrator);
+    sim.evaluate(sph_core::EvalMode::Combined);
+    let mut n_steps = 0usize;
+    move |sim| {
+        sim.begin_step();
+        let dt = runner::time_step(sim, &settings);
+        sim.set_step(dt);
+        integrator.step(sim, dt);
+        n_steps += 1;
+        runner::after_step(sim, &settings, n_steps);
+    }
 }
 
 /// Warms a scene up to simulated time `warmup` (so that the flow, and with it the
@@ -355,24 +393,12 @@ fn bench_with<D: Dim, K: Kernel>(
     threads: &[usize],
 ) -> Result<Vec<(usize, BenchResult)>, String> {
     use sph_core::System;
+    let base = memory::resident();
     let mut sim = build::<D, K>(scene, scheme)?;
-    let settings = run_settings(
-        scene,
-        scheme,
-        sim.terms.dt_bound(),
-        Arc::new(AtomicBool::new(false)),
-    );
-    let mut integrator = Integrator::<D>::new(scheme.integrator);
-    sim.evaluate(sph_core::EvalMode::Combined);
-    let mut n_steps = 0usize;
-    let mut step = |sim: &mut Simulation<D, K, StandardTerms<D>>| {
-        sim.begin_step();
-        let dt = runner::time_step(sim, &settings);
-        sim.set_step(dt);
-        integrator.step(sim, dt);
-        n_steps += 1;
-        runner::after_step(sim, &settings, n_steps);
-    };
+    // The peak of the time loop: the simulation's arrays and what the loop
+    // allocates, not the transient buffers of the particle generation.
+    memory::reset_peak();
+    let mut step = stepper(scene, scheme, &mut sim);
     while sim.time() < warmup {
         step(&mut sim);
     }
@@ -395,6 +421,11 @@ fn bench_with<D: Dim, K: Kernel>(
         let seconds = t0.elapsed().as_secs_f64();
         let evals = sim.evaluations - e0;
         let n = sim.len();
+        let tm = &sim.timers;
+        let staged = tm.neighbours + tm.walls + tm.renormalisation + tm.shifting + tm.pairs;
+        let peak = base
+            .zip(memory::peak())
+            .map(|(b, p)| p.saturating_sub(b) as f64 / n as f64);
         out.push((
             t,
             BenchResult {
@@ -414,7 +445,10 @@ fn bench_with<D: Dim, K: Kernel>(
                 neighbours_seconds: sim.timers.neighbours.as_secs_f64(),
                 walls_seconds: sim.timers.walls.as_secs_f64(),
                 renormalisation_seconds: sim.timers.renormalisation.as_secs_f64(),
+                shifting_seconds: sim.timers.shifting.as_secs_f64(),
                 pairs_seconds: sim.timers.pairs.as_secs_f64(),
+                other_seconds: (seconds - staged.as_secs_f64()).max(0.0),
+                peak_bytes_per_particle: peak,
                 simulated_time: sim.time(),
                 simulated_span: sim.time() - sim_t0,
             },

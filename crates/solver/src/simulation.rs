@@ -3,8 +3,8 @@
 use crate::setup::ParticleSet;
 use rayon::prelude::*;
 use sph_core::{
-    permute_vec, Aux, Derived, Dim, Eos, EquationOfState, EvalMode, Evolved, Fields, Kind, Needs,
-    Parts, RatePair, RhsPass, ShapeVisitor, Shaped, State, System, Term, Vector,
+    permute_in_place, Aux, Derived, Dim, Eos, EquationOfState, EvalMode, Evolved, Fields, Kind,
+    Needs, Parts, RatePair, RhsPass, ShapeVisitor, Shaped, State, System, Term, Vector,
 };
 use sph_diffusion::{DensityFilter, Mls, Shepard};
 use sph_kernels::Kernel;
@@ -99,11 +99,8 @@ pub struct Simulation<D: Dim, K: Kernel, T: Term<D>> {
     evolved: Evolved,
     t: f64,
     dt: f64,
-    scratch: State<D>,
-    scratch_kind: Vec<Kind>,
-    scratch_u32: Vec<u32>,
-    scratch_bool: Vec<bool>,
-    scratch_rates: Vec<RatePair<D>>,
+    /// Bit set of the in-place permutation at a rebuild.
+    permuted: Vec<u64>,
     filter_out: Vec<f64>,
 }
 
@@ -196,11 +193,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
             evolved,
             t: 0.0,
             dt: 0.0,
-            scratch: State::default(),
-            scratch_kind: Vec::new(),
-            scratch_u32: Vec::new(),
-            scratch_bool: Vec::new(),
-            scratch_rates: Vec::new(),
+            permuted: Vec::new(),
             filter_out: Vec::new(),
         };
         sim.begin_step();
@@ -257,11 +250,12 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         self.state.x.par_iter_mut().for_each(|x| g.wrap(x, D::N));
         self.cells.build(&self.state.x);
         let order = self.cells.order();
-        self.state.permute(order, &mut self.scratch);
-        permute_vec(&mut self.kind, order, &mut self.scratch_kind);
-        permute_vec(&mut self.id, order, &mut self.scratch_u32);
-        permute_vec(&mut self.advance, order, &mut self.scratch_bool);
-        permute_vec(&mut self.rates, order, &mut self.scratch_rates);
+        let done = &mut self.permuted;
+        self.state.permute(order, done);
+        permute_in_place(&mut self.kind, order, done);
+        permute_in_place(&mut self.id, order, done);
+        permute_in_place(&mut self.advance, order, done);
+        permute_in_place(&mut self.rates, order, done);
         self.cells.reordered(&self.state.x);
         self.cells.build_list(&self.state.x);
         self.timers.neighbours += t0.elapsed();
@@ -406,6 +400,23 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         self.state_changed();
     }
 
+    /// The fused pair pass alone: the rates from the current fields and the
+    /// pre-pass results of the latest evaluation (what `evaluate` runs after the
+    /// wall, renormalisation and shifting pre-passes; exposed for benchmarks).
+    pub fn pair_pass(&mut self, mode: EvalMode) {
+        let t0 = Instant::now();
+        let mut rates = std::mem::take(&mut self.rates);
+        self.terms.with_shape(RhsVisitor {
+            cells: &self.cells,
+            kernel: &self.kernel,
+            f: self.fields(),
+            mode,
+            rates: &mut rates,
+        });
+        self.rates = rates;
+        self.timers.pairs += t0.elapsed();
+    }
+
     /// The time-step bound of the terms whose coefficients follow the flow, from
     /// the fields of the latest evaluation.
     pub fn flow_dt_bound(&self) -> Option<f64> {
@@ -454,17 +465,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> System<D> for Simulation<D, K, T> {
         };
         self.renormalisation_pass(needs);
         self.shifting_pass(needs);
-        let t0 = Instant::now();
-        let mut rates = std::mem::take(&mut self.rates);
-        self.terms.with_shape(RhsVisitor {
-            cells: &self.cells,
-            kernel: &self.kernel,
-            f: self.fields(),
-            mode,
-            rates: &mut rates,
-        });
-        self.rates = rates;
-        self.timers.pairs += t0.elapsed();
+        self.pair_pass(mode);
         self.evaluations += 1;
         self.rates_valid = mode == EvalMode::Combined;
     }
