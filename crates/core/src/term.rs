@@ -125,6 +125,10 @@ pub struct Fields<'a, D: Dim> {
     pub derived: &'a Derived,
     /// Pre-pass results.
     pub aux: &'a Aux<D>,
+    /// Per particle: whether a fluid particle is in its neighbour list (empty:
+    /// not known). Refreshed at each list build; while the list is valid no
+    /// fluid particle outside it comes within the support.
+    pub near_fluid: &'a [bool],
     /// Simulated time.
     pub t: f64,
     /// Size of the step being taken (terms whose coefficient depends on the CFL
@@ -531,6 +535,13 @@ pub trait PairPass<D: Dim>: Sync {
     fn init(&self, f: &Fields<'_, D>, i: usize) -> Self::Acc;
     /// Contribution of neighbour j (j ≠ i).
     fn pair(&self, f: &Fields<'_, D>, g: &PairGeom<D>, acc: &mut Self::Acc);
+    /// Whether particle i's neighbours are swept (default: always). A pass answers
+    /// no where none of the neighbours it accepts can lie within the support; its
+    /// `finish` then receives the fresh accumulator (with the self term).
+    #[inline(always)]
+    fn sweep(&self, _f: &Fields<'_, D>, _i: usize) -> bool {
+        true
+    }
     /// Self-contribution W(0) of particle i, for passes that need it (default: none).
     #[inline(always)]
     fn self_term(&self, _f: &Fields<'_, D>, _i: usize, _w0: f64, _acc: &mut Self::Acc) {}

@@ -458,6 +458,13 @@ impl<D: Dim> CellList<D> {
         self.list_valid = true;
     }
 
+    /// The Verlet-list entries of particle i (every particle within support plus
+    /// skin at the last build), or `None` when the list is not current.
+    pub fn list_entries(&self, i: usize) -> Option<&[u32]> {
+        self.list_valid
+            .then(|| &self.list[self.list_start[i] as usize..self.list_start[i + 1] as usize])
+    }
+
     /// Entries in the Verlet list (0 when not built).
     pub fn list_len(&self) -> usize {
         if self.list_valid {

@@ -52,6 +52,10 @@ impl<D: Dim> CellList<D> {
         }
         let mut acc = pass.init(f, i);
         pass.self_term(f, i, kernel.w(0.0), &mut acc);
+        if !pass.sweep(f, i) {
+            pass.finish(f, i, acc, o);
+            return;
+        }
         // Inlined at each of the list's call sites: called per pair, the closure
         // paid a full prologue and epilogue for every neighbour.
         self.for_each_neighbour(

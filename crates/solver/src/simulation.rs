@@ -101,6 +101,8 @@ pub struct Simulation<D: Dim, K: Kernel, T: Term<D>> {
     dt: f64,
     /// Bit set of the in-place permutation at a rebuild.
     permuted: Vec<u64>,
+    /// Whether a fluid particle is in each particle's neighbour list (walls only).
+    near_fluid: Vec<bool>,
     filter_out: Vec<f64>,
 }
 
@@ -194,6 +196,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
             t: 0.0,
             dt: 0.0,
             permuted: Vec::new(),
+            near_fluid: Vec::new(),
             filter_out: Vec::new(),
         };
         sim.begin_step();
@@ -258,7 +261,29 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         permute_in_place(&mut self.rates, order, done);
         self.cells.reordered(&self.state.x);
         self.cells.build_list(&self.state.x);
+        self.mark_near_fluid();
         self.timers.neighbours += t0.elapsed();
+    }
+
+    /// After a list build: which wall particles have a fluid particle in their list
+    /// (the wall pre-pass skips the others; nothing to do without walls).
+    fn mark_near_fluid(&mut self) {
+        if self.config.wall.is_none() {
+            return;
+        }
+        self.near_fluid.resize(self.kind.len(), true);
+        let (cells, kind) = (&self.cells, &self.kind);
+        self.near_fluid
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(1024)
+            .for_each(|(i, near)| {
+                *near = kind[i] != Kind::Wall
+                    || match cells.list_entries(i) {
+                        Some(l) => l.iter().any(|&j| kind[j as usize] == Kind::Fluid),
+                        None => true,
+                    };
+            });
     }
 
     fn fields(&self) -> Fields<'_, D> {
@@ -272,6 +297,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
             kind: &self.kind,
             derived: &self.derived,
             aux: &self.aux,
+            near_fluid: &self.near_fluid,
             t: self.t,
             dt: self.dt,
         }
@@ -448,6 +474,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> System<D> for Simulation<D, K, T> {
             self.rebuilt_mid_step = true;
             self.cells.build(&self.state.x);
             self.cells.build_list(&self.state.x);
+            self.mark_near_fluid();
             self.timers.neighbours += t0.elapsed();
         }
         let eos = self.config.eos;

@@ -67,6 +67,12 @@ impl<D: Dim> PairPass<D> for AdamiWall<D> {
     fn accepts(&self, f: &Fields<'_, D>, j: usize) -> bool {
         f.kind[j] == Kind::Fluid
     }
+    /// A wall particle with no fluid particle in its neighbour list has none in
+    /// reach: its state is the one `finish` gives an empty sum.
+    #[inline(always)]
+    fn sweep(&self, f: &Fields<'_, D>, i: usize) -> bool {
+        f.near_fluid.get(i).copied().unwrap_or(true)
+    }
     fn init(&self, _f: &Fields<'_, D>, _i: usize) -> WallAcc<D> {
         WallAcc::default()
     }

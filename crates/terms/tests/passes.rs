@@ -34,6 +34,7 @@ fn fields<'a>(s: &'a Set, aux: &'a Aux<D2>, derived: &'a mut Derived) -> Fields<
         kind: &s.kind,
         derived,
         aux,
+        near_fluid: &[],
         t: 0.0,
         dt: 0.0,
     }
@@ -139,12 +140,38 @@ fn wall_extrapolation_reproduces_hydrostatic_pressure() {
         central: None,
     };
     let mut out = vec![WallState::<D2>::default(); s.x.len()];
-    cl.run_pass(
-        &k,
-        &fields(&s, &aux, &mut Derived::default()),
-        &pass,
-        &mut out,
+    let mut derived = Derived::default();
+    let f = fields(&s, &aux, &mut derived);
+    cl.run_pass(&k, &f, &pass, &mut out);
+    // Skipping the wall particles with no fluid particle within reach (as the
+    // solver marks them from its Verlet list) changes no output bit.
+    let r2 = k.radius() * k.radius();
+    let near: Vec<bool> = (0..s.x.len())
+        .map(|i| {
+            s.kind[i] != Kind::Wall
+                || (0..s.x.len()).any(|j| {
+                    let mut d = s.x[i] - s.x[j];
+                    d.x -= 0.6 * (d.x / 0.6).round(); // periodic in x
+                    s.kind[j] == Kind::Fluid && d.length_squared() < r2
+                })
+        })
+        .collect();
+    assert!(
+        near.iter().any(|n| !n),
+        "some wall particles are out of reach"
     );
+    let mut skipped = vec![WallState::<D2>::default(); s.x.len()];
+    let f_near = Fields {
+        near_fluid: &near,
+        ..f
+    };
+    cl.run_pass(&k, &f_near, &pass, &mut skipped);
+    for (a, b) in out.iter().zip(&skipped) {
+        assert_eq!(
+            (a.p.to_bits(), a.rho.to_bits(), a.u_ghost),
+            (b.p.to_bits(), b.rho.to_bits(), b.u_ghost)
+        );
+    }
     for i in 0..s.x.len() {
         if s.kind[i] == Kind::Wall && s.x[i].y > -2.0 * dx {
             let exact = 1000.0 * g * (depth - s.x[i].y);
