@@ -52,35 +52,34 @@ impl<D: Dim> CellList<D> {
         }
         let mut acc = pass.init(f, i);
         pass.self_term(f, i, kernel.w(0.0), &mut acc);
-        if !pass.sweep(f, i) {
-            pass.finish(f, i, acc, o);
-            return;
+        // A pass may skip the sweep where no accepted neighbour is in reach.
+        if pass.sweep(f, i) {
+            // Inlined at each of the list's call sites: called per pair, the closure
+            // paid a full prologue and epilogue for every neighbour.
+            self.for_each_neighbour(
+                f.x,
+                i,
+                #[inline(always)]
+                |j, r_ij, r2| {
+                    if !pass.accepts(f, j) {
+                        return;
+                    }
+                    let r = r2.sqrt();
+                    // ∇W = r_ij W'(r)/r; zero for coincident particles since r_ij = 0.
+                    let (w, s) = kernel.w_dw_over_r(r);
+                    let g = PairGeom {
+                        i,
+                        j,
+                        r_ij,
+                        r2,
+                        r,
+                        w,
+                        grad_w: r_ij * s,
+                    };
+                    pass.pair(f, &g, &mut acc);
+                },
+            );
         }
-        // Inlined at each of the list's call sites: called per pair, the closure
-        // paid a full prologue and epilogue for every neighbour.
-        self.for_each_neighbour(
-            f.x,
-            i,
-            #[inline(always)]
-            |j, r_ij, r2| {
-                if !pass.accepts(f, j) {
-                    return;
-                }
-                let r = r2.sqrt();
-                // ∇W = r_ij W'(r)/r; zero for coincident particles since r_ij = 0.
-                let (w, s) = kernel.w_dw_over_r(r);
-                let g = PairGeom {
-                    i,
-                    j,
-                    r_ij,
-                    r2,
-                    r,
-                    w,
-                    grad_w: r_ij * s,
-                };
-                pass.pair(f, &g, &mut acc);
-            },
-        );
         pass.finish(f, i, acc, o);
     }
 }

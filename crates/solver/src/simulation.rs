@@ -260,14 +260,14 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         permute_in_place(&mut self.advance, order, done);
         permute_in_place(&mut self.rates, order, done);
         self.cells.reordered(&self.state.x);
-        self.cells.build_list(&self.state.x);
-        self.mark_near_fluid();
+        self.build_list();
         self.timers.neighbours += t0.elapsed();
     }
 
-    /// After a list build: which wall particles have a fluid particle in their list
-    /// (the wall pre-pass skips the others; nothing to do without walls).
-    fn mark_near_fluid(&mut self) {
+    /// Builds the Verlet list and marks which wall particles have a fluid particle
+    /// in it (the wall pre-pass skips the others; no marks without walls).
+    fn build_list(&mut self) {
+        self.cells.build_list(&self.state.x);
         if self.config.wall.is_none() {
             return;
         }
@@ -473,8 +473,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> System<D> for Simulation<D, K, T> {
             self.state.x.par_iter_mut().for_each(|x| g.wrap(x, D::N));
             self.rebuilt_mid_step = true;
             self.cells.build(&self.state.x);
-            self.cells.build_list(&self.state.x);
-            self.mark_near_fluid();
+            self.build_list();
             self.timers.neighbours += t0.elapsed();
         }
         let eos = self.config.eos;
