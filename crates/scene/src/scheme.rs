@@ -14,6 +14,9 @@ fn default_k_nu() -> f64 {
 fn default_k_alpha() -> f64 {
     1.0
 }
+fn default_true() -> bool {
+    true
+}
 fn default_skin() -> f64 {
     0.3
 }
@@ -35,6 +38,11 @@ pub struct SchemeSpec {
     /// Form of the pressure gradient.
     #[serde(default)]
     pub pressure_gradient: PressureForm,
+    /// Whether walls may pull fluid through the pressure term (default true);
+    /// `false` keeps only the repulsive part of fluid–wall pairs (see
+    /// `sph_terms::PressureGradient`).
+    #[serde(default = "default_true")]
+    pub wall_suction: bool,
     /// Monaghan–Gingold artificial viscosity (off when absent).
     #[serde(default)]
     pub artificial_viscosity: Option<ArtificialViscositySpec>,

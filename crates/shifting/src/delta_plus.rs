@@ -32,6 +32,16 @@
 //! oscillation of the near-wall layer: the dam-break noise index at P1 fell from
 //! 1.17 to 0.136 with it (δ-SPH without shifting: 0.107), the surge-front error
 //! from 0.189 to 0.179.
+//! By default (`near_walls: Off`) a particle with a wall particle in its support
+//! is not shifted at all: the tangential shifting still moved particles into
+//! the wall layers where two walls meet (in a corner s_i is diagonal and a
+//! shifting velocity normal to it points into one of the walls). Measured on the
+//! `lobovsky` dam break at H/30 with δ⁺: with tangential shifting near the walls
+//! fluid particles reached 4.5 cm (4.5 Δx) into the bottom-left corner at
+//! t ≈ 1.3 s and the wall-sensor noise index was 1.10; with none, no particle
+//! came more than 0.4 Δx inside a wall, the noise index fell to 0.50 and the
+//! sensor-1 pressure error from 0.40 to 0.28 (δ-SPH: 0.27). `Tangential` keeps
+//! the projected form.
 //! References: P.N. Sun, A. Colagrossi, S. Marrone, A.M. Zhang, "The δplus-SPH
 //! model: simple procedures for a further improvement of the SPH scheme", Comput.
 //! Methods Appl. Mech. Engrg. 315 (2017) 25–49; S.J. Lind, R. Xu, P.K. Stansby,
@@ -58,6 +68,19 @@ pub struct DeltaPlusParams {
     /// Cap of |δu| as a fraction of U (0.5).
     #[serde(default = "default_cap")]
     pub max_speed_ratio: f64,
+    /// Shifting of particles with a wall particle in their support.
+    #[serde(default)]
+    pub near_walls: NearWalls,
+}
+
+/// Shifting of particles that have wall particles within their support.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum NearWalls {
+    /// Not shifted.
+    #[default]
+    Off,
+    /// Shifted without the component along the wall direction s_i.
+    Tangential,
 }
 
 fn default_r() -> f64 {
@@ -80,6 +103,7 @@ impl Default for DeltaPlusParams {
             n: default_n(),
             lambda_shift: default_lambda_shift(),
             max_speed_ratio: default_cap(),
+            near_walls: NearWalls::Off,
         }
     }
 }
@@ -108,6 +132,13 @@ impl DeltaPlus {
             .num("lambda_shift", self.params.lambda_shift)
             .num("max_speed_ratio", self.params.max_speed_ratio)
             .num("u_ref", self.u_ref)
+            .text(
+                "near_walls",
+                match self.params.near_walls {
+                    NearWalls::Off => "off",
+                    NearWalls::Tangential => "tangential",
+                },
+            )
     }
 }
 
@@ -167,6 +198,10 @@ impl<D: Dim> PairPass<D> for DeltaPlus {
         // so that the mass and volume fluxes δu_i·s_i through the wall vanish.
         let w2 = acc.wall.norm2();
         if w2 > 0.0 {
+            if self.params.near_walls == NearWalls::Off {
+                *out = D::V::ZERO;
+                return;
+            }
             du -= acc.wall * (acc.wall.dot(du) / w2);
         }
         let cap = self.params.max_speed_ratio * self.u_ref;

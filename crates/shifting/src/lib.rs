@@ -15,6 +15,6 @@ pub mod free_surface;
 pub mod quasi_lagrangian;
 
 pub use delta_les::{LesDiffusion, LesViscosity};
-pub use delta_plus::{DeltaPlus, DeltaPlusParams};
+pub use delta_plus::{DeltaPlus, DeltaPlusParams, NearWalls};
 pub use free_surface::{unit_normal, FreeSurfaceDetection, FreeSurfacePass};
 pub use quasi_lagrangian::QuasiLagrangian;

@@ -65,6 +65,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Continuity,
         PressureGradient {
             form: PressureForm::Sum,
+            ..Default::default()
         },
         ArtificialViscosity::new(0.05, h, eos),
         Gravity::<D2> {

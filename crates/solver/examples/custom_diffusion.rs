@@ -71,6 +71,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Continuity,
         PressureGradient {
             form: PressureForm::Sum,
+            ..Default::default()
         },
         DeltaSphViscosity {
             alpha: 0.02,

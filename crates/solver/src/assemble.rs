@@ -130,6 +130,7 @@ pub fn standard_terms<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> StandardTer
         continuity: Continuity,
         pressure: PressureGradient {
             form: scheme.pressure_gradient,
+            wall_suction: scheme.wall_suction,
         },
         numerical: mg.or(dsv).or(les),
         laminar,

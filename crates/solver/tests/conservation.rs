@@ -100,7 +100,10 @@ fn jitters(n: usize) -> impl Strategy<Value = Vec<(f64, f64, f64, f64, f64)>> {
 fn all_terms(form: PressureForm) -> impl Shaped<D2> {
     (
         Continuity,
-        PressureGradient { form },
+        PressureGradient {
+            form,
+            ..Default::default()
+        },
         ArtificialViscosity::new(0.1, H, eos()),
         MorrisViscosity {
             nu: 1e-2,

@@ -4,6 +4,8 @@
 //! * at a free surface, particles with λ < λ_s are not shifted and the others only
 //!   tangentially (no normal component), and the detection flags the outer rows of a
 //!   free slab and nothing deeper than 3 Δx;
+//! * near a wall: by default no particle with a wall particle in reach is shifted;
+//!   with `NearWalls::Tangential` δu has no component along the wall direction;
 //! * the consistent ALE terms vanish for δu = 0, and the density term for a
 //!   uniform density whatever δu (no zeroth-order part, free surface included);
 //! * momentum balance of the ALE terms (property tests, periodic box): with the
@@ -15,9 +17,9 @@ use glam::DVec2;
 use proptest::prelude::*;
 use sph_core::{Eos, EquationOfState, EvalMode, Kind, LinearEos, Shaped, System, D2};
 use sph_kernels::{Kernel, WendlandC2};
-use sph_shifting::{DeltaPlusParams, FreeSurfaceDetection, QuasiLagrangian};
+use sph_shifting::{DeltaPlusParams, FreeSurfaceDetection, NearWalls, QuasiLagrangian};
 use sph_solver::{ParticleSet, ShiftingConfig, SimConfig, Simulation};
-use sph_terms::{Continuity, PressureForm, PressureGradient};
+use sph_terms::{AdamiWall, Continuity, PressureForm, PressureGradient, WallSlip};
 
 const N: usize = 20;
 const DX: f64 = 1.0 / N as f64;
@@ -191,6 +193,102 @@ fn free_surface_particles_are_never_shifted_across_the_surface() {
     assert!(tangential > 0 || frozen > 0);
 }
 
+/// A jittered slab of 8 rows on three wall rows (y < 0), periodic in x, the top
+/// free: for every fluid particle, its height y, δu for the given near-wall
+/// treatment and the wall direction s_i = Σ_wall ∇_iW_ij m_j/ρ0.
+fn shifting_over_a_floor(near_walls: NearWalls) -> Vec<(f64, DVec2, DVec2)> {
+    let rows = 8;
+    let jit: Vec<(f64, f64, f64, f64)> = (0..N * rows)
+        .map(|k| {
+            let t = k as f64 + 0.25;
+            ((t * 7.1).sin(), (t * 2.9).cos(), 0.0, 0.0)
+        })
+        .collect();
+    let mut set = lattice(&jit, rows, 0.2);
+    for k in 0..3 * N {
+        let x = DVec2::new(((k % N) as f64 + 0.5) * DX, -((k / N) as f64 + 0.5) * DX);
+        set.push(Kind::Wall, x, DVec2::ZERO, 1000.0, 0.0, 1000.0 * DX * DX);
+    }
+    let mut config = config(true, true);
+    config.wall = Some(AdamiWall {
+        slip: WallSlip::NoSlip,
+        eos: eos(),
+        gravity: DVec2::ZERO,
+        central: None,
+    });
+    if let Some(sh) = config.shifting.as_mut() {
+        sh.params.near_walls = near_walls;
+    }
+    let k = WendlandC2::new(H, 2);
+    let mut s = Simulation::new(set, k, (Continuity,), config).unwrap();
+    s.evaluate(EvalMode::Combined);
+    let wall_direction = |i: usize| {
+        let mut g = DVec2::ZERO;
+        for j in (0..s.len()).filter(|&j| s.kind[j] == Kind::Wall) {
+            let mut r = s.state.x[i] - s.state.x[j];
+            r.x -= r.x.round(); // periodic in x, unit length
+            let d = r.length();
+            if d < k.radius() {
+                g += r * (k.w_dw_over_r(d).1 * s.state.m[j] / 1000.0);
+            }
+        }
+        g
+    };
+    (0..s.len())
+        .filter(|&i| s.kind[i] == Kind::Fluid)
+        .map(|i| (s.state.x[i].y, s.aux.delta_u[i], wall_direction(i)))
+        .collect()
+}
+
+#[test]
+fn particles_within_reach_of_a_wall_are_not_shifted_by_default() {
+    let (mut near, mut shifted_far) = (0, 0);
+    for (y, du, s) in shifting_over_a_floor(NearWalls::Off) {
+        if s != DVec2::ZERO {
+            near += 1;
+            assert_eq!(
+                du,
+                DVec2::ZERO,
+                "particle at y = {y:.4} shifted near the wall"
+            );
+        } else if du != DVec2::ZERO {
+            shifted_far += 1;
+        }
+    }
+    // The support (2h = 4 Δx) reaches the wall from the first four rows.
+    assert!(near >= 3 * N, "{near} particles with the wall in reach");
+    assert!(
+        shifted_far > 0,
+        "no particle away from the wall was shifted"
+    );
+}
+
+#[test]
+fn tangential_shifting_near_a_wall_has_no_component_along_the_wall_direction() {
+    let (mut near, mut moved) = (0, 0);
+    for (y, du, s) in shifting_over_a_floor(NearWalls::Tangential) {
+        if s != DVec2::ZERO {
+            near += 1;
+            let n = s.normalize();
+            assert!(
+                n.dot(du).abs() <= 1e-12 * U,
+                "particle at y = {y:.4}: δu·ŝ = {:e}",
+                n.dot(du)
+            );
+            // The wall is below: s_i points down, into the wall.
+            assert!(n.y < -0.9, "wall direction {n:?} at y = {y:.4}");
+            if du != DVec2::ZERO {
+                moved += 1;
+            }
+        }
+    }
+    assert!(near >= N, "{near} particles next to the wall");
+    assert!(
+        moved > 0,
+        "no particle next to the wall was shifted tangentially"
+    );
+}
+
 #[test]
 fn the_ale_terms_vanish_without_shifting() {
     let jit: Vec<(f64, f64, f64, f64)> = (0..N * N)
@@ -251,6 +349,7 @@ fn ale_rates(
     let terms = (
         PressureGradient {
             form: PressureForm::Symmetric,
+            ..Default::default()
         },
         QuasiLagrangian { mass },
     );

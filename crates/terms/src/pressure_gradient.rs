@@ -5,6 +5,16 @@
 //!
 //! Both make m_i du_i/dt pairwise antisymmetric, so total linear and angular
 //! momentum are conserved (∇_iW_ij is parallel to r_ij).
+//!
+//! Walls that push but do not pull (`wall_suction: false`): for a wall neighbour j
+//! the pair coefficient, (p_i + p_w) V_j/ρ_i or m_j (p_i/ρ_i² + p_w/ρ_w²), is
+//! replaced by its positive part. With the Adami extrapolation p_w follows the
+//! fluid's pressure, so where the fluid next to a wall is in tension (the thin
+//! surge tip of a dam break, p ≈ −0.3 ρ0 g H) the wall attracts it, and a particle
+//! pulled along ∇W towards a wall particle gains attraction as it closes in: the
+//! tensile instability at the wall, by which particles enter the wall layers. The
+//! clip removes that force only; it leaves the fluid–fluid pairs (and so the
+//! conservation of the fluid's momentum up to wall forces) untouched.
 //! References: J. J. Monaghan, "Smoothed particle hydrodynamics", Annu. Rev. Astron.
 //! Astrophys. 30 (1992) 543–574; Antuono et al., Comput. Phys. Commun. 181 (2010) 532–549.
 
@@ -22,20 +32,35 @@ pub enum PressureForm {
 }
 
 /// −⟨∇p⟩_i / ρ_i.
-#[derive(Copy, Clone, Debug, Default)]
+#[derive(Copy, Clone, Debug)]
 pub struct PressureGradient {
     /// The discrete form.
     pub form: PressureForm,
+    /// Whether a wall may attract fluid (negative pair coefficient); `false` keeps
+    /// only the repulsive part of fluid–wall pairs.
+    pub wall_suction: bool,
+}
+
+impl Default for PressureGradient {
+    fn default() -> Self {
+        PressureGradient {
+            form: PressureForm::default(),
+            wall_suction: true,
+        }
+    }
 }
 
 impl<D: Dim> Term<D> for PressureGradient {
     #[inline(always)]
     fn pair(&self, f: &Fields<'_, D>, g: &PairGeom<D>, acc: &mut Rates<D>) {
         let (i, j) = (g.i, g.j);
-        let c = match self.form {
+        let mut c = match self.form {
             PressureForm::Symmetric => f.m[j] * (f.p_rho2(i) + f.p_rho2(j)),
             PressureForm::Sum => (f.p[i] + f.p[j]) * f.vol(j) / f.rho[i],
         };
+        if !self.wall_suction && !f.is_fluid(j) {
+            c = c.max(0.0);
+        }
         acc.du -= g.grad_w * c;
     }
     fn info(&self) -> Vec<TermInfo> {
@@ -43,6 +68,11 @@ impl<D: Dim> Term<D> for PressureGradient {
             PressureForm::Symmetric => "symmetric",
             PressureForm::Sum => "sum",
         };
-        vec![TermInfo::new("pressure-gradient").text("form", form)]
+        let info = TermInfo::new("pressure-gradient").text("form", form);
+        vec![if self.wall_suction {
+            info
+        } else {
+            info.text("walls", "repulsive only")
+        }]
     }
 }

@@ -1,0 +1,98 @@
+//! Walls that push but do not pull (`PressureGradient::wall_suction = false`).
+//!
+//! A uniform lattice of fluid on three rows of Adami wall particles, periodic in
+//! x, no gravity. Fluid–fluid pressure pairs cancel in Σ m_i du_i/dt (the `Sum`
+//! form is pairwise antisymmetric), so that sum is the force of the wall on the
+//! fluid. With the fluid in tension (p < 0) and its pressure extrapolated to the
+//! wall, the wall pulls the fluid towards itself; with the clip the pull is zero
+//! to round-off. In compression the clip changes nothing (bitwise).
+
+use glam::DVec2;
+use sph_core::{Eos, EquationOfState, EvalMode, Kind, LinearEos, System, D2};
+use sph_kernels::{Kernel, WendlandC2};
+use sph_solver::{ParticleSet, SimConfig, Simulation};
+use sph_terms::{AdamiWall, Continuity, PressureForm, PressureGradient, WallSlip};
+
+const N: usize = 20;
+const DX: f64 = 1.0 / N as f64;
+const H: f64 = 2.0 * DX;
+
+fn eos() -> Eos {
+    Eos::Linear(LinearEos {
+        rho0: 1000.0,
+        c0: 10.0,
+        background: 0.0,
+    })
+}
+
+/// Σ m_i du_i/dt over the fluid and the largest |du_i/dt| for a uniform fluid
+/// pressure `p` (eight rows, free top).
+fn wall_force(p: f64, wall_suction: bool) -> (DVec2, f64) {
+    let rho = eos().density(p);
+    let mut set = ParticleSet::<D2>::default();
+    for k in 0..8 * N {
+        let x = DVec2::new(((k % N) as f64 + 0.5) * DX, ((k / N) as f64 + 0.5) * DX);
+        set.push(Kind::Fluid, x, DVec2::ZERO, rho, p, 1000.0 * DX * DX);
+    }
+    for k in 0..3 * N {
+        let x = DVec2::new(((k % N) as f64 + 0.5) * DX, -((k / N) as f64 + 0.5) * DX);
+        set.push(Kind::Wall, x, DVec2::ZERO, 1000.0, 0.0, 1000.0 * DX * DX);
+    }
+    let config = SimConfig {
+        min: [0.0, -0.5, 0.0],
+        max: [1.0, 1.5, 0.0],
+        periodic: [true, false, false],
+        eos: eos(),
+        wall: Some(AdamiWall {
+            slip: WallSlip::NoSlip,
+            eos: eos(),
+            gravity: DVec2::ZERO,
+            central: None,
+        }),
+        skin: 0.0,
+        shifting: None,
+    };
+    let terms = (
+        Continuity,
+        PressureGradient {
+            form: PressureForm::Sum,
+            wall_suction,
+        },
+    );
+    let mut s = Simulation::new(set, WendlandC2::new(H, 2), terms, config).unwrap();
+    s.evaluate(EvalMode::Combined);
+    let mut total = DVec2::ZERO;
+    let mut largest = 0.0f64;
+    for i in 0..s.len() {
+        if s.kind[i] == Kind::Fluid {
+            let a = s.rates()[i].q.du;
+            total += a * s.state.m[i];
+            largest = largest.max(a.length());
+        }
+    }
+    (total, largest)
+}
+
+#[test]
+fn a_wall_pulls_fluid_in_tension_unless_suction_is_clipped() {
+    let p = -100.0;
+    let (pull, _) = wall_force(p, true);
+    let (clipped, largest) = wall_force(p, false);
+    // The pull: of the order of p times the wall length (1 m), towards the wall.
+    assert!(pull.y < 0.1 * p, "wall force with suction {pull:?}");
+    assert!(
+        clipped.y.abs() <= 1e-9 * p.abs(),
+        "wall force with the clip {clipped:?} (largest |du/dt| {largest:e})"
+    );
+    // Along the wall nothing acts in either case (a periodic, uniform lattice).
+    assert!(pull.x.abs() <= 1e-9 * p.abs() && clipped.x.abs() <= 1e-9 * p.abs());
+}
+
+#[test]
+fn the_clip_changes_nothing_in_compression() {
+    let (a, la) = wall_force(100.0, true);
+    let (b, lb) = wall_force(100.0, false);
+    assert!(a.y > 0.0, "the wall pushes the fluid away: {a:?}");
+    assert_eq!(a, b);
+    assert_eq!(la, lb);
+}
