@@ -15,6 +15,7 @@
 //! * `dambreak-obstacle`: the low-frequency acoustic content `acoustic_<probe>` and
 //!   the noise index `noise_<probe>` of each pressure probe ([`crate::acoustics`]),
 //!   and the probes' amplitude spectra (`spectrum_<probe>.png`);
+//! * `cylinder`: drag, lift and Strouhal number at Re = 100 ([`crate::cylinder`]);
 //! * any other case folder with a `scene.ron`: the figures every run has.
 //!
 //! A case folder may also list reference curves for its probes in
@@ -29,6 +30,7 @@
 //! and the impacts). For the Taylor–Green vortex it is E_k,end / E_k,exact(t_end) − 1.
 
 use crate::acoustics;
+use crate::cylinder::Cylinder;
 use crate::drops;
 use crate::flows::{self, Cavity};
 use crate::references::{self, mean_abs_error, Reference};
@@ -98,6 +100,7 @@ enum Kind {
     Drop(FreeDrop),
     /// Scored by the acoustic content of its pressure probes.
     Acoustic,
+    Cylinder(Box<Cylinder>),
     Generic,
 }
 
@@ -147,6 +150,7 @@ impl Case {
             "standing-wave" => Kind::Wave(StandingWave::new(scene)?),
             "elliptic-drop" | "oscillating-drop" => Kind::Drop(drops::drop_of(&name, scene)?),
             "dambreak-obstacle" => Kind::Acoustic,
+            "cylinder" => Kind::Cylinder(Box::new(Cylinder::new(folder, scene)?)),
             _ => Kind::Generic,
         };
         let probes: Vec<&str> = scene.probes.iter().map(|p| p.name()).collect();
@@ -172,6 +176,8 @@ impl Case {
             (Kind::Wave(_), true) => vec![scene_dx],
             (Kind::Drop(_), false) => vec![scene_dx, 0.5 * scene_dx],
             (Kind::Drop(_), true) => vec![scene_dx],
+            (Kind::Cylinder(_), false) => vec![2.0 * scene_dx, scene_dx],
+            (Kind::Cylinder(_), true) => vec![2.0 * scene_dx],
             // Cases scored against reference curves (the dam breaks with pressure data).
             (Kind::Generic, false) if !self.references.is_empty() => {
                 vec![scene_dx, 0.5 * scene_dx]
@@ -211,6 +217,7 @@ impl Case {
             Kind::Wave(_) => ("period_error", "|T − T_linear| / T_linear"),
             Kind::Drop(_) => ("semi_axis_error", "largest semi-axis error / R"),
             Kind::Acoustic => ("acoustic_P1", "acoustic RMS at P1 / ρ0gH"),
+            Kind::Cylinder(_) => ("strouhal_error", "|St − St_ref| / St_ref"),
             Kind::Generic => match self.references.first() {
                 Some(r) => {
                     return (
@@ -297,6 +304,7 @@ impl Case {
             Kind::Cavity(c) => c.plots(),
             Kind::Wave(w) => w.plots(scene),
             Kind::Drop(d) => drops::plots(&self.name, d, scene),
+            Kind::Cylinder(c) => c.plots(scene),
             Kind::Acoustic => {
                 let mut v = probes();
                 let spectra: Vec<CurvePlot> = v
@@ -428,6 +436,7 @@ impl Case {
             Kind::Cavity(c) => c.score(scene, rec, &mut s),
             Kind::Wave(w) => w.score(rec, &mut s),
             Kind::Drop(d) => drops::score(d, scene, rec, &mut s),
+            Kind::Cylinder(c) => c.score(rec, &mut s),
             Kind::Acoustic => {
                 if let Some(sc) = &hs {
                     let c0 = scene.fluid.sound_speed.c0();

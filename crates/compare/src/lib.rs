@@ -7,6 +7,7 @@
 
 pub mod acoustics;
 pub mod cases;
+pub mod cylinder;
 pub mod drops;
 pub mod flows;
 pub mod jobs;

@@ -140,6 +140,18 @@ pub enum BodyForce {
         /// Ω.
         omega: f64,
     },
+    /// Relaxation zone (sponge layer): du/dt += (U − u)/τ for fluid inside the box
+    /// [min, max], e.g. the uniform inflow of a periodic flow past a body.
+    Relaxation {
+        /// Lower corner of the zone.
+        min: Vec<f64>,
+        /// Upper corner of the zone.
+        max: Vec<f64>,
+        /// Target velocity U.
+        velocity: Vec<f64>,
+        /// Relaxation time τ.
+        time: f64,
+    },
 }
 
 /// A fluid region.
@@ -257,6 +269,15 @@ pub enum Wall {
         #[serde(default)]
         velocity: Option<Vec<f64>>,
     },
+    /// Solid circular cylinder (2D): wall particles on concentric rings, Δx apart,
+    /// the outermost Δx/2 inside the radius; fluid particles inside the radius
+    /// are removed.
+    Disc {
+        /// Centre.
+        centre: Vec<f64>,
+        /// Radius.
+        radius: f64,
+    },
 }
 
 /// Probes.
@@ -304,6 +325,20 @@ pub enum Probe {
         /// Column name.
         name: String,
     },
+    /// Force of the fluid on the wall particles inside the box [min, max] (a
+    /// body), component along `axis`: minus the scheme's momentum terms of the
+    /// fluid–wall pairs, Σ_i m_i Σ_j∈body (du_i/dt)_ij.
+    Force {
+        /// Column name.
+        name: String,
+        /// Lower corner of the box holding the body.
+        min: Vec<f64>,
+        /// Upper corner.
+        max: Vec<f64>,
+        /// Component (0 = x).
+        #[serde(default)]
+        axis: usize,
+    },
 }
 
 impl Probe {
@@ -316,7 +351,8 @@ impl Probe {
             | Probe::KineticEnergy { name }
             | Probe::PotentialEnergy { name }
             | Probe::TotalMass { name }
-            | Probe::MaxSpeed { name } => name,
+            | Probe::MaxSpeed { name }
+            | Probe::Force { name, .. } => name,
         }
     }
 }

@@ -130,6 +130,24 @@ pub fn validate(
                     || "expected a finite number".into(),
                 );
             }
+            BodyForce::Relaxation {
+                min,
+                max,
+                velocity,
+                time,
+            } => {
+                let p = format!("body_forces[{k}]");
+                if c.vector(min, dim, &format!("{p}.min")) & c.vector(max, dim, &format!("{p}.max"))
+                {
+                    for a in 0..dim {
+                        c.check(min[a] < max[a], &format!("{p}.max"), || {
+                            format!("expected max > min on axis {a}")
+                        });
+                    }
+                }
+                c.vector(velocity, dim, &format!("{p}.velocity"));
+                c.positive(*time, &format!("{p}.time"), "relaxation time τ");
+            }
         }
     }
     c.check(!scene.blocks.is_empty(), "blocks", || {
@@ -243,6 +261,24 @@ pub fn validate(
                 }
                 (min, max, 0.0)
             }
+            Wall::Disc { centre, radius } => {
+                c.check(dim == 2, &p, || {
+                    "a Disc wall is two-dimensional; this scene has dimension 3".into()
+                });
+                c.positive(*radius, &format!("{p}.radius"), "radius");
+                if c.vector(centre, dim, &format!("{p}.centre")) && dom_ok {
+                    for a in 0..dim {
+                        let (lo, hi) = (centre[a] - radius, centre[a] + radius);
+                        c.check(inside(lo, a) && inside(hi, a), &p, || {
+                            format!(
+                                "particles outside the domain: the disc spans [{lo}, {hi}] on axis {a}, the domain [{}, {}]",
+                                d.min[a], d.max[a]
+                            )
+                        });
+                    }
+                }
+                continue;
+            }
         };
         if !(c.vector(min, dim, &format!("{p}.min")) & c.vector(max, dim, &format!("{p}.max")))
             || !dom_ok
@@ -294,6 +330,17 @@ pub fn validate(
             Probe::Front { axis, .. } => c.check(*axis < dim, &format!("{p}.axis"), || {
                 format!("expected an axis below {dim}")
             }),
+            Probe::Force { min, max, axis, .. } => {
+                c.vector(min, dim, &format!("{p}.min"));
+                c.vector(max, dim, &format!("{p}.max"));
+                c.check(*axis < dim, &format!("{p}.axis"), || {
+                    format!("expected an axis below {dim}")
+                });
+                c.check(!scene.walls.is_empty(), &p, || {
+                    "a Force probe measures the force on wall particles; the scene has no walls"
+                        .into()
+                });
+            }
             _ => {}
         }
     }

@@ -12,6 +12,7 @@ use sph_scene::{AdvectionForm, BodyForce, DensityDiffusionSpec, Scene, SchemeSpe
 use sph_shifting::{LesDiffusion, LesViscosity, QuasiLagrangian};
 use sph_terms::{
     ArtificialViscosity, CentralForce, Continuity, Gravity, MorrisViscosity, PressureGradient,
+    VelocityRelaxation,
 };
 
 /// The diffusion slot of a scheme.
@@ -157,5 +158,19 @@ pub fn standard_terms<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> StandardTer
             .any(|b| matches!(b, BodyForce::Gravity(_)))
             .then_some(Gravity { g }),
         central,
+        relaxation: scene.body_forces.iter().find_map(|b| match b {
+            BodyForce::Relaxation {
+                min,
+                max,
+                velocity,
+                time,
+            } => Some(VelocityRelaxation {
+                min: D::from_slice(min),
+                max: D::from_slice(max),
+                velocity: D::from_slice(velocity),
+                time: *time,
+            }),
+            _ => None,
+        }),
     }
 }

@@ -24,7 +24,7 @@ pub mod term_cost;
 
 pub use channel_flows::ChannelFlow;
 pub use drops::{DropState, FreeDrop};
-pub use probes::{hydrostatic_scales, Diagnostics, HydrostaticScales, ProbeSet};
+pub use probes::{hydrostatic_scales, wall_force, Diagnostics, HydrostaticScales, ProbeSet};
 pub use recorder::{FluidFields, Recorder, RestFigures};
 pub use runner::{run, Observer, Outcome, RunSettings, Snapshot, Status, TimeStep};
 pub use setup::ParticleSet;

@@ -26,28 +26,41 @@
 pub fn pressure_noise_index(t: &[f64], p: &[f64], p_ref: f64, tau: f64) -> Option<f64> {
     let n = t.len().min(p.len());
     let start = (0..n).find(|&k| p[k] > 0.05 * p_ref)?;
-    let half = 0.5 * tau;
     let (mut sum, mut count) = (0.0, 0usize);
+    let means = centred_moving_average(&t[start..n], &p[start..n], tau);
+    for (k, mean) in means.iter().enumerate() {
+        if let Some(mean) = mean {
+            let d = p[start + k] - mean;
+            sum += d * d;
+            count += 1;
+        }
+    }
+    (count >= 3).then(|| (sum / count as f64).sqrt() / p_ref)
+}
+
+/// The centred moving average of v(t) over windows of width `tau`; `None` within
+/// τ/2 of either end, where the window is cut.
+pub fn centred_moving_average(t: &[f64], v: &[f64], tau: f64) -> Vec<Option<f64>> {
+    let n = t.len().min(v.len());
+    let half = 0.5 * tau;
+    let mut out = vec![None; n];
     // Window bounds move monotonically: O(n) with a running sum.
-    let (mut lo, mut hi, mut acc) = (start, start, 0.0);
-    for k in start..n {
-        if t[k] - t[start] < half || t[n - 1] - t[k] < half {
+    let (mut lo, mut hi, mut acc) = (0, 0, 0.0);
+    for k in 0..n {
+        if t[k] - t[0] < half || t[n - 1] - t[k] < half {
             continue;
         }
         while hi < n && t[hi] <= t[k] + half {
-            acc += p[hi];
+            acc += v[hi];
             hi += 1;
         }
         while t[lo] < t[k] - half {
-            acc -= p[lo];
+            acc -= v[lo];
             lo += 1;
         }
-        let mean = acc / (hi - lo) as f64;
-        let d = p[k] - mean;
-        sum += d * d;
-        count += 1;
+        out[k] = Some(acc / (hi - lo) as f64);
     }
-    (count >= 3).then(|| (sum / count as f64).sqrt() / p_ref)
+    out
 }
 
 /// The noise index of every `Pressure` probe of a scene over recorded rows (time,

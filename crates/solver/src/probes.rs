@@ -2,7 +2,7 @@
 //! water heights.
 
 use crate::simulation::Simulation;
-use sph_core::{Dim, Kind, Shaped, System, Vector};
+use sph_core::{Dim, Fields, Kind, PairGeom, PairPass, Rates, Shaped, System, Term, Vector};
 use sph_kernels::Kernel;
 use sph_scene::{BodyForce, Probe, Scene};
 
@@ -23,6 +23,15 @@ pub enum ProbeKind<D: Dim> {
     Mass,
     /// Largest fluid speed.
     MaxSpeed,
+    /// Force of the fluid on the wall particles in a box, one component.
+    Force {
+        /// Lower corner.
+        min: D::V,
+        /// Upper corner.
+        max: D::V,
+        /// Component.
+        axis: usize,
+    },
 }
 
 /// The probes of a scene plus what the energies need.
@@ -53,6 +62,11 @@ impl<D: Dim> ProbeSet<D> {
                     Probe::PotentialEnergy { .. } => ProbeKind::Potential,
                     Probe::TotalMass { .. } => ProbeKind::Mass,
                     Probe::MaxSpeed { .. } => ProbeKind::MaxSpeed,
+                    Probe::Force { min, max, axis, .. } => ProbeKind::Force {
+                        min: D::from_slice(min),
+                        max: D::from_slice(max),
+                        axis: *axis,
+                    },
                 };
                 (p.name().to_string(), k)
             })
@@ -112,6 +126,56 @@ fn energies<D: Dim, K: Kernel, T: Shaped<D>>(
     (ke, pe, m)
 }
 
+/// The momentum terms of a scheme restricted to the pairs of a fluid particle
+/// with the wall particles in a box: m_i Σ_j∈body (du_i/dt)_ij per fluid particle.
+struct BodyPairs<'a, T> {
+    terms: &'a T,
+    min: [f64; 3],
+    max: [f64; 3],
+}
+
+impl<D: Dim, T: Term<D>> PairPass<D> for BodyPairs<'_, T> {
+    type Acc = Rates<D>;
+    type Out = D::V;
+    fn active(&self, f: &Fields<'_, D>, i: usize) -> bool {
+        f.is_fluid(i)
+    }
+    fn accepts(&self, f: &Fields<'_, D>, j: usize) -> bool {
+        let x = D::to_xyz(f.x[j]);
+        !f.is_fluid(j) && (0..D::N).all(|a| x[a] >= self.min[a] && x[a] <= self.max[a])
+    }
+    fn init(&self, _f: &Fields<'_, D>, _i: usize) -> Rates<D> {
+        Rates::default()
+    }
+    fn pair(&self, f: &Fields<'_, D>, g: &PairGeom<D>, acc: &mut Rates<D>) {
+        self.terms.pair(f, g, acc);
+    }
+    fn finish(&self, f: &Fields<'_, D>, i: usize, acc: Rates<D>, out: &mut D::V) {
+        *out = acc.du * f.m[i];
+    }
+}
+
+/// Force of the fluid on the wall particles inside [min, max]: by Newton's third
+/// law, minus the force those particles exert on the fluid through the scheme's
+/// momentum terms (pressure, viscosities, Riemann fluxes), evaluated on the
+/// current state with the wall states and pre-pass fields of the latest
+/// evaluation.
+pub fn wall_force<D: Dim, K: Kernel, T: Shaped<D>>(
+    sim: &Simulation<D, K, T>,
+    min: D::V,
+    max: D::V,
+) -> D::V {
+    let pass = BodyPairs {
+        terms: &sim.terms,
+        min: D::to_xyz(min),
+        max: D::to_xyz(max),
+    };
+    let mut out = vec![D::V::ZERO; sim.len()];
+    sim.cells
+        .run_pass(&sim.kernel, &sim.fields(), &pass, &mut out);
+    out.iter().fold(D::V::ZERO, |a, &f| a - f)
+}
+
 /// Evaluates every probe and the global quantities.
 pub fn diagnostics<D: Dim, K: Kernel, T: Shaped<D>>(
     sim: &Simulation<D, K, T>,
@@ -160,6 +224,7 @@ pub fn diagnostics<D: Dim, K: Kernel, T: Shaped<D>>(
                     .map(|i| s.u[i].norm2())
                     .fold(0.0, f64::max)
                     .sqrt(),
+                ProbeKind::Force { min, max, axis } => wall_force(sim, *min, *max).get(*axis),
             };
             (name.clone(), v)
         })

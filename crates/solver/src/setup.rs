@@ -171,6 +171,7 @@ pub fn particles<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> ParticleSet<D> {
     let in_obstacle = |x: D::V| {
         scene.walls.iter().any(|w| match w {
             Wall::Block { min, max, .. } => in_box(x, min, max),
+            Wall::Disc { centre, radius } => (x - D::from_slice(centre)).norm2() < radius * radius,
             _ => false,
         })
     };
@@ -259,6 +260,28 @@ pub fn particles<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> ParticleSet<D> {
             Wall::Block { min, max, velocity } => {
                 let u = velocity.as_deref().map_or(D::V::ZERO, D::from_slice);
                 lattice::<D>(min, max, dx, |x| add_wall(&mut set, x, u));
+            }
+            Wall::Disc { centre, radius } => {
+                // Rings at r = R − (k + ½)Δx with round(2πr/Δx) particles each, as
+                // deep as the wall layers reach (and not past the centre).
+                let c = D::from_slice(centre);
+                let rings = (layers / dx).round() as usize;
+                for k in 0..rings {
+                    let r = radius - (k as f64 + 0.5) * dx;
+                    if r <= 0.0 {
+                        break;
+                    }
+                    let n = ((2.0 * std::f64::consts::PI * r / dx).round() as usize).max(1);
+                    // Alternate rings are turned by half a spacing.
+                    let phase = 0.5 * (k % 2) as f64;
+                    for m in 0..n {
+                        let a = 2.0 * std::f64::consts::PI * (m as f64 + phase) / n as f64;
+                        let mut x = c;
+                        x.set(0, c.get(0) + r * a.cos());
+                        x.set(1, c.get(1) + r * a.sin());
+                        add_wall(&mut set, x, D::V::ZERO);
+                    }
+                }
             }
         }
     }

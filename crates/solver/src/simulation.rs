@@ -286,7 +286,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
             });
     }
 
-    fn fields(&self) -> Fields<'_, D> {
+    pub(crate) fn fields(&self) -> Fields<'_, D> {
         Fields {
             x: &self.state.x,
             u: &self.state.u,

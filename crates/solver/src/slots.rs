@@ -15,6 +15,7 @@ use sph_riemann::RiemannSph;
 use sph_shifting::{LesDiffusion, LesViscosity, QuasiLagrangian};
 use sph_terms::{
     ArtificialViscosity, CentralForce, Continuity, Gravity, MorrisViscosity, PressureGradient,
+    VelocityRelaxation,
 };
 
 enum_term!(
@@ -77,6 +78,8 @@ pub struct StandardTerms<D: Dim> {
     pub gravity: Option<Gravity<D>>,
     /// Central force.
     pub central: Option<CentralForce<D>>,
+    /// Velocity relaxation zone.
+    pub relaxation: Option<VelocityRelaxation<D>>,
 }
 
 impl<D: Dim> StandardTerms<D> {
@@ -96,7 +99,7 @@ impl<D: Dim> StandardTerms<D> {
             Option<AcousticDamper>,
         ),
         Option<Gravity<D>>,
-        Option<CentralForce<D>>,
+        (Option<CentralForce<D>>, Option<VelocityRelaxation<D>>),
     ) {
         (
             self.continuity,
@@ -106,7 +109,7 @@ impl<D: Dim> StandardTerms<D> {
             self.diffusion,
             (self.xsph, self.ale, self.damper),
             self.gravity,
-            self.central,
+            (self.central, self.relaxation),
         )
     }
 }
@@ -160,7 +163,11 @@ impl<D: Dim> Term<D> for StandardTerms<D> {
 
 impl<D: Dim> Shaped<D> for StandardTerms<D> {
     fn with_shape<V: ShapeVisitor<D>>(&self, v: V) -> V::Out {
-        let (c, p, cf) = (self.continuity, self.pressure, self.central);
+        let (c, p, cf) = (
+            self.continuity,
+            self.pressure,
+            (self.central, self.relaxation),
+        );
         // Gravity, XSPH, the ALE terms and the acoustic damper share a tuple element:
         // each off slot is a predicted branch.
         let g = (self.gravity, self.xsph, self.ale, self.damper);

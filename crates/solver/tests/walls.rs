@@ -96,3 +96,44 @@ fn the_clip_changes_nothing_in_compression() {
     assert_eq!(a, b);
     assert_eq!(la, lb);
 }
+
+/// Archimedes: the `Force` probe on a disc held in a tank of water at rest reads
+/// the buoyancy ρ0 g π R² upwards and nothing sideways.
+#[test]
+fn a_submerged_disc_feels_its_buoyancy() {
+    use sph_solver::{run_scene, Recorder};
+    use std::sync::{atomic::AtomicBool, Arc};
+    let scene = r#"Scene(
+        name: "buoyancy", description: "disc in a tank at rest", dimension: 2,
+        domain: (min: [-0.1, -0.1], max: [2.1, 2.5]), dx: 0.025, h_over_dx: 1.414,
+        fluid: (rho0: 1000.0, sound_speed: Mach(mach: 0.1, velocity: 6.264)),
+        body_forces: [Gravity([0.0, -9.81])],
+        blocks: [Box(min: [0.0, 0.0], max: [2.0, 2.0], pressure: Hydrostatic)],
+        walls: [Tank(min: [0.0, 0.0], max: [2.0, 2.4]), Disc(centre: [1.0, 1.0], radius: 0.3)],
+        t_end: 0.2, output_interval: 0.01,
+        probes: [
+            Force(name: "fx", min: [0.6, 0.6], max: [1.4, 1.4], axis: 0),
+            Force(name: "fy", min: [0.6, 0.6], max: [1.4, 1.4], axis: 1),
+        ],
+    )"#;
+    let (scene, _) = sph_scene::parse_scene("buoyancy", scene, &[]).unwrap();
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let text = std::fs::read_to_string(root.join("schemes/delta-sph.ron")).unwrap();
+    let (scheme, _) = sph_scene::parse_scheme("delta-sph", &text, &[]).unwrap();
+    let mut rec = Recorder::default();
+    let report = run_scene(&scene, &scheme, Arc::new(AtomicBool::new(false)), &mut rec).unwrap();
+    assert_eq!(report.outcome.status, sph_solver::Status::Ok);
+    let buoyancy = 1000.0 * 9.81 * std::f64::consts::PI * 0.3 * 0.3;
+    let (fx, fy) = (rec.probe("fx").unwrap(), rec.probe("fy").unwrap());
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let (mx, my) = (mean(&fx), mean(&fy));
+    eprintln!(
+        "buoyancy {buoyancy:.1} N/m: mean force ({mx:.1}, {my:.1}), first {:.1}",
+        fy[0]
+    );
+    assert!(
+        (my - buoyancy).abs() < 0.03 * buoyancy,
+        "vertical force {my:.1} against ρ0 g π R² = {buoyancy:.1}"
+    );
+    assert!(mx.abs() < 0.01 * buoyancy, "horizontal force {mx:.1}");
+}

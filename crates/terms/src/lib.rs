@@ -12,6 +12,7 @@ mod gravity;
 mod morris_viscosity;
 mod pressure_gradient;
 mod renormalisation;
+mod velocity_relaxation;
 
 pub use adami_wall::{AdamiWall, WallSlip, WallState};
 pub use artificial_viscosity::ArtificialViscosity;
@@ -21,3 +22,4 @@ pub use gravity::Gravity;
 pub use morris_viscosity::MorrisViscosity;
 pub use pressure_gradient::{PressureForm, PressureGradient};
 pub use renormalisation::{Renormalisation, RenormalisationOut};
+pub use velocity_relaxation::VelocityRelaxation;
