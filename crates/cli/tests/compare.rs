@@ -176,6 +176,7 @@ fn the_quick_validation_set_passes() {
         "elliptic-drop",
         "oscillating-drop",
         "dambreak-obstacle",
+        "cylinder",
     ] {
         assert!(table.contains(&format!("| {case} |")), "{case}: {table}");
     }

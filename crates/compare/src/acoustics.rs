@@ -26,10 +26,23 @@ pub fn band(c0: f64, h: f64) -> (f64, f64) {
     (0.5 * f_ac, 4.0 * f_ac)
 }
 
-/// The windowed, detrended one-sided amplitude spectrum of the wet part of a
-/// uniformly sampled signal: (frequency, |P̂_m|·2/(n √⟨w²⟩)) for 0 < m < n/2, the
-/// amplitude of a sine on bin m. `None` with fewer than 16 wet samples.
-pub fn spectrum(t: &[f64], p: &[f64], wet: f64) -> Option<Vec<(f64, f64)>> {
+/// The wet part of a uniformly sampled signal, detrended (least-squares line) and
+/// Hann-windowed: x_k = w_k (p_k − a − b t_k).
+#[derive(Clone, Debug)]
+pub struct Windowed {
+    /// Windowed samples.
+    pub x: Vec<f64>,
+    /// Sampling interval.
+    pub dt: f64,
+    /// ⟨w⟩, the window's coherent gain.
+    pub w_mean: f64,
+    /// ⟨w²⟩.
+    pub w2: f64,
+}
+
+/// The wet part (from the first sample above `wet`) of p(t), detrended and
+/// windowed; `None` with fewer than 16 wet samples.
+pub fn windowed(t: &[f64], p: &[f64], wet: f64) -> Option<Windowed> {
     let n0 = t.len().min(p.len());
     let start = (0..n0).find(|&k| p[k] > wet)?;
     let (t, p) = (&t[start..n0], &p[start..n0]);
@@ -41,36 +54,59 @@ pub fn spectrum(t: &[f64], p: &[f64], wet: f64) -> Option<Vec<(f64, f64)>> {
     // Least-squares line.
     let pts: Vec<(f64, f64)> = t.iter().copied().zip(p.iter().copied()).collect();
     let (b, tm, pm) = sph_solver::metrics::line_fit(&pts)?;
-    let (x, w2): (Vec<f64>, f64) = {
-        let mut w2 = 0.0;
-        let x = (0..n)
-            .map(|k| {
-                let w = (std::f64::consts::PI * k as f64 / (n - 1) as f64)
-                    .sin()
-                    .powi(2);
-                w2 += w * w;
-                w * (p[k] - pm - b * (t[k] - tm))
-            })
-            .collect();
-        (x, w2 / n as f64)
-    };
-    let norm = 2.0 / (n as f64 * w2.sqrt());
-    let out = (1..n.div_ceil(2))
-        .map(|m| {
-            let (mut re, mut im) = (0.0, 0.0);
-            let step = -2.0 * std::f64::consts::PI * m as f64 / n as f64;
-            for (k, xk) in x.iter().enumerate() {
-                let (s, c) = (step * k as f64).sin_cos();
-                re += xk * c;
-                im += xk * s;
-            }
-            (
-                m as f64 / (n as f64 * dt),
-                (re * re + im * im).sqrt() * norm,
-            )
+    let (mut w1, mut w2) = (0.0, 0.0);
+    let x = (0..n)
+        .map(|k| {
+            let w = (std::f64::consts::PI * k as f64 / (n - 1) as f64)
+                .sin()
+                .powi(2);
+            w1 += w;
+            w2 += w * w;
+            w * (p[k] - pm - b * (t[k] - tm))
         })
         .collect();
-    Some(out)
+    Some(Windowed {
+        x,
+        dt,
+        w_mean: w1 / n as f64,
+        w2: w2 / n as f64,
+    })
+}
+
+impl Windowed {
+    /// |Σ_k x_k e^{−2πi f k Δt}| at any frequency f (bins and between them).
+    pub fn dft(&self, f: f64) -> f64 {
+        let (mut re, mut im) = (0.0, 0.0);
+        let step = -2.0 * std::f64::consts::PI * f * self.dt;
+        for (k, xk) in self.x.iter().enumerate() {
+            let (s, c) = (step * k as f64).sin_cos();
+            re += xk * c;
+            im += xk * s;
+        }
+        (re * re + im * im).sqrt()
+    }
+
+    /// Amplitude A of a sine A sin(2πft) at f: 2 |X(f)| / (n ⟨w⟩).
+    pub fn sine_amplitude(&self, f: f64) -> f64 {
+        2.0 * self.dft(f) / (self.x.len() as f64 * self.w_mean)
+    }
+}
+
+/// The windowed, detrended one-sided amplitude spectrum of the wet part of a
+/// uniformly sampled signal: (frequency, |P̂_m|·2/(n √⟨w²⟩)) for 0 < m < n/2, the
+/// amplitude of a sine on bin m. `None` with fewer than 16 wet samples.
+pub fn spectrum(t: &[f64], p: &[f64], wet: f64) -> Option<Vec<(f64, f64)>> {
+    let w = windowed(t, p, wet)?;
+    let n = w.x.len();
+    let norm = 2.0 / (n as f64 * w.w2.sqrt());
+    Some(
+        (1..n.div_ceil(2))
+            .map(|m| {
+                let f = m as f64 / (n as f64 * w.dt);
+                (f, w.dft(f) * norm)
+            })
+            .collect(),
+    )
 }
 
 /// RMS of the part of the signal in [f_lo, f_hi], from its amplitude spectrum.

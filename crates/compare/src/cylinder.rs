@@ -5,22 +5,23 @@
 //!
 //! F the force of the fluid on the cylinder (the `drag` and `lift` probes,
 //! [`sph_solver::wall_force`]), U the velocity of the scene's relaxation zone,
-//! D the diameter of its Disc wall, f the frequency of the lift: the inverse of
-//! the mean spacing of the up-crossings of C_L, smoothed by a centred moving
-//! average over 1 D/U (a sixth of the shedding period: it removes the particle
-//! and acoustic noise of the instantaneous force, whose own crossings would
-//! otherwise be counted, and leaves the shedding's crossings in place). Averages
-//! are taken over the second half of the run, after the street has formed.
-//! Figures: `drag_coefficient` (mean C_D), `lift_amplitude` (√2 × the RMS of the
-//! smoothed C_L about its mean: the amplitude of a sine), `strouhal`, and their errors
+//! D the diameter of its Disc wall, f the shedding frequency: the peak of the
+//! amplitude spectrum of C_L (detrended, Hann window, evaluated on a grid of
+//! 0.0005 U/D, finer than the bins, [`crate::acoustics::Windowed`]) between 0.05
+//! and 0.5 U/D. The instantaneous SPH force carries particle and acoustic noise
+//! of the order of the lift itself (the periodic box rings at c0/L_y = 1.25 U/D
+//! and its harmonics), so neither the crossings nor the extremes of C_L measure
+//! the shedding; its spectral peak does. Averages are taken over the second half
+//! of the run, after the street has formed. Figures: `drag_coefficient` (mean
+//! C_D), `lift_amplitude` (the amplitude of the sine at the peak), `strouhal`, and their errors
 //! against the reference, `drag_error` = |C_D − C_D,ref|/C_D,ref and
 //! `strouhal_error` likewise. The reference values are read from the case's
 //! `reference.ron` (each with its source).
 
+use crate::acoustics::windowed;
 use crate::cases::{Curve, CurvePlot, Scores};
 use serde::Deserialize;
 use sph_scene::{BodyForce, Scene, Wall};
-use sph_solver::metrics::{centred_moving_average, up_crossing_period};
 use sph_solver::Recorder;
 use std::path::Path;
 
@@ -121,32 +122,31 @@ impl Cylinder {
             return;
         }
         let mean = |v: &[f64]| late.iter().map(|&k| v[k]).sum::<f64>() / late.len() as f64;
-        let (cd_mean, cl_mean) = (mean(&cd), mean(&cl));
+        let cd_mean = mean(&cd);
         let r = &self.reference;
         s.metrics.insert("drag_coefficient".into(), cd_mean);
         s.metrics
             .insert("drag_error".into(), (cd_mean - r.drag).abs() / r.drag);
         let tl: Vec<f64> = late.iter().map(|&k| t[k]).collect();
         let vl: Vec<f64> = late.iter().map(|&k| cl[k]).collect();
-        let (ts, smooth): (Vec<f64>, Vec<f64>) = centred_moving_average(&tl, &vl, tu)
-            .iter()
-            .zip(&tl)
-            .filter_map(|(m, t)| m.map(|m| (*t, m)))
-            .unzip();
-        if smooth.len() < 8 {
+        let Some(w) = windowed(&tl, &vl, f64::NEG_INFINITY) else {
             return;
-        }
-        let var = smooth.iter().map(|c| (c - cl_mean).powi(2)).sum::<f64>() / smooth.len() as f64;
-        s.metrics
-            .insert("lift_amplitude".into(), (2.0 * var).sqrt());
-        if let Some(period) = up_crossing_period(&ts, &smooth, cl_mean) {
-            let st = self.d / (self.u * period);
-            s.metrics.insert("strouhal".into(), st);
-            s.metrics.insert(
-                "strouhal_error".into(),
-                (st - r.strouhal).abs() / r.strouhal,
-            );
-        }
+        };
+        let (f_lo, f_hi) = (0.05 / tu, 0.5 / tu);
+        let steps = 900;
+        let (f, amp) = (0..=steps)
+            .map(|k| {
+                let f = f_lo + (f_hi - f_lo) * k as f64 / steps as f64;
+                (f, w.sine_amplitude(f))
+            })
+            .fold((f_lo, 0.0), |best, x| if x.1 > best.1 { x } else { best });
+        let st = f * tu;
+        s.metrics.insert("lift_amplitude".into(), amp);
+        s.metrics.insert("strouhal".into(), st);
+        s.metrics.insert(
+            "strouhal_error".into(),
+            (st - r.strouhal).abs() / r.strouhal,
+        );
     }
 
     /// Drag and lift coefficients against time, with the reference levels.

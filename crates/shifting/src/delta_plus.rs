@@ -36,12 +36,14 @@
 //! is not shifted at all: the tangential shifting still moved particles into
 //! the wall layers where two walls meet (in a corner s_i is diagonal and a
 //! shifting velocity normal to it points into one of the walls). Measured on the
-//! `lobovsky` dam break at H/30 with δ⁺: with tangential shifting near the walls
+//! `lobovsky` dam break at H/30 with δ⁺ (walls without suction, see
+//! `sph_terms::PressureGradient`): with tangential shifting near the walls
 //! fluid particles reached 4.5 cm (4.5 Δx) into the bottom-left corner at
 //! t ≈ 1.3 s and the wall-sensor noise index was 1.10; with none, no particle
 //! came more than 0.4 Δx inside a wall, the noise index fell to 0.50 and the
-//! sensor-1 pressure error from 0.40 to 0.28 (δ-SPH: 0.27). `Tangential` keeps
-//! the projected form.
+//! sensor-1 pressure error from 0.40 to 0.28 (δ-SPH: 0.27); the table of
+//! docs/shifting/delta-plus.md has the other dam breaks. `Tangential` keeps the
+//! projected form.
 //! References: P.N. Sun, A. Colagrossi, S. Marrone, A.M. Zhang, "The δplus-SPH
 //! model: simple procedures for a further improvement of the SPH scheme", Comput.
 //! Methods Appl. Mech. Engrg. 315 (2017) 25–49; S.J. Lind, R. Xu, P.K. Stansby,
