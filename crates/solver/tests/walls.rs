@@ -7,23 +7,16 @@
 //! wall, the wall pulls the fluid towards itself; with the clip the pull is zero
 //! to round-off. In compression the clip changes nothing (bitwise).
 
+mod common;
+
+use common::eos;
 use glam::DVec2;
-use sph_core::{Eos, EquationOfState, EvalMode, Kind, LinearEos, System, D2};
-use sph_kernels::{Kernel, WendlandC2};
-use sph_solver::{ParticleSet, SimConfig, Simulation};
-use sph_terms::{AdamiWall, Continuity, PressureForm, PressureGradient, WallSlip};
+use sph_core::{EquationOfState, Kind, D2};
+use sph_solver::ParticleSet;
+use sph_terms::{Continuity, PressureForm, PressureGradient};
 
 const N: usize = 20;
 const DX: f64 = 1.0 / N as f64;
-const H: f64 = 2.0 * DX;
-
-fn eos() -> Eos {
-    Eos::Linear(LinearEos {
-        rho0: 1000.0,
-        c0: 10.0,
-        background: 0.0,
-    })
-}
 
 /// Σ m_i du_i/dt over the fluid and the largest |du_i/dt| for a uniform fluid
 /// pressure `p` (eight rows, free top).
@@ -38,20 +31,6 @@ fn wall_force(p: f64, wall_suction: bool) -> (DVec2, f64) {
         let x = DVec2::new(((k % N) as f64 + 0.5) * DX, -((k / N) as f64 + 0.5) * DX);
         set.push(Kind::Wall, x, DVec2::ZERO, 1000.0, 0.0, 1000.0 * DX * DX);
     }
-    let config = SimConfig {
-        min: [0.0, -0.5, 0.0],
-        max: [1.0, 1.5, 0.0],
-        periodic: [true, false, false],
-        eos: eos(),
-        wall: Some(AdamiWall {
-            slip: WallSlip::NoSlip,
-            eos: eos(),
-            gravity: DVec2::ZERO,
-            central: None,
-        }),
-        skin: 0.0,
-        shifting: None,
-    };
     let terms = (
         Continuity,
         PressureGradient {
@@ -59,8 +38,7 @@ fn wall_force(p: f64, wall_suction: bool) -> (DVec2, f64) {
             wall_suction,
         },
     );
-    let mut s = Simulation::new(set, WendlandC2::new(H, 2), terms, config).unwrap();
-    s.evaluate(EvalMode::Combined);
+    let s = common::sim(set, terms, true);
     let mut total = DVec2::ZERO;
     let mut largest = 0.0f64;
     for i in 0..s.len() {
