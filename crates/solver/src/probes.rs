@@ -185,6 +185,15 @@ pub fn diagnostics<D: Dim, K: Kernel, T: Shaped<D>>(
     let (ke, pe, mass) = energies(sim, ps);
     let s = &sim.state;
     let fluid = |i: usize| sim.kind[i] == Kind::Fluid;
+    // One pass per body: the components of a force (drag, lift) share it.
+    let mut forces: Vec<(D::V, D::V, D::V)> = Vec::new();
+    for (_, k) in &ps.probes {
+        if let ProbeKind::Force { min, max, .. } = k {
+            if !forces.iter().any(|(a, b, _)| a == min && b == max) {
+                forces.push((*min, *max, wall_force(sim, *min, *max)));
+            }
+        }
+    }
     let probes = ps
         .probes
         .iter()
@@ -224,7 +233,10 @@ pub fn diagnostics<D: Dim, K: Kernel, T: Shaped<D>>(
                     .map(|i| s.u[i].norm2())
                     .fold(0.0, f64::max)
                     .sqrt(),
-                ProbeKind::Force { min, max, axis } => wall_force(sim, *min, *max).get(*axis),
+                ProbeKind::Force { min, max, axis } => forces
+                    .iter()
+                    .find(|(a, b, _)| a == min && b == max)
+                    .map_or(0.0, |(_, _, f)| f.get(*axis)),
             };
             (name.clone(), v)
         })
