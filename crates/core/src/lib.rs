@@ -12,8 +12,8 @@ pub mod term;
 
 pub use dim::{Dim, Matrix, Vector, D2, D3};
 pub use eos::{Eos, EquationOfState, LinearEos, TaitEos};
-pub use rhs::{RatePair, RhsPass};
-pub use state::{permute_in_place, Evolved, Kind, Rates, State};
+pub use rhs::{RateOut, RatePair, RhsPass};
+pub use state::{permute_in_place, retain_mask, Evolved, Kind, Rates, State};
 pub use system::{Parts, System};
 pub use term::{
     Aux, Derived, EvalMode, Fields, Needs, PairGeom, PairPass, Param, ShapeVisitor, Shaped, Term,

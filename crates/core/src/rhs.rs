@@ -4,7 +4,7 @@ use crate::dim::Dim;
 use crate::state::Rates;
 use crate::term::{EvalMode, Fields, PairGeom, PairPass, Term};
 
-/// Rates of Q and D for one particle, as filled by the fused right-hand-side pass.
+/// Rates of Q and D for one particle, as accumulated by the fused right-hand-side pass.
 #[derive(Copy, Clone, Debug, Default, PartialEq)]
 pub struct RatePair<D: Dim> {
     /// Standard part Q (or Q + D in [`EvalMode::Combined`]).
@@ -13,17 +13,40 @@ pub struct RatePair<D: Dim> {
     pub d: Rates<D>,
 }
 
+/// What the fused pass writes per particle: the rates alone ([`Rates`]: Q + D
+/// when combined, Q alone in the stages that keep a frozen D) or both parts
+/// ([`RatePair`], for the split evaluation).
+pub trait RateOut<D: Dim>: Copy + Default + Send + Sync {
+    /// Stores the accumulated rates of one particle.
+    fn put(acc: RatePair<D>, out: &mut Self);
+}
+
+impl<D: Dim> RateOut<D> for Rates<D> {
+    #[inline(always)]
+    fn put(acc: RatePair<D>, out: &mut Self) {
+        *out = acc.q;
+    }
+}
+
+impl<D: Dim> RateOut<D> for RatePair<D> {
+    #[inline(always)]
+    fn put(acc: RatePair<D>, out: &mut Self) {
+        *out = acc;
+    }
+}
+
 /// The fused right-hand side of a term set, as a [`PairPass`] over fluid particles.
 /// The evaluation mode is a const parameter (0 combined, 1 split, 2 standard only),
-/// so that routing terms to Q or D costs nothing in the pair loop.
-pub struct RhsPass<'t, D: Dim, T: Term<D>, const MODE: u8> {
+/// so that routing terms to Q or D costs nothing in the pair loop; `O` is what it
+/// writes per particle.
+pub struct RhsPass<'t, D: Dim, T: Term<D>, const MODE: u8, O: RateOut<D>> {
     /// The composed terms.
     pub terms: &'t T,
     /// Marker.
-    pub _d: std::marker::PhantomData<D>,
+    pub _d: std::marker::PhantomData<(D, O)>,
 }
 
-impl<'t, D: Dim, T: Term<D>, const MODE: u8> RhsPass<'t, D, T, MODE> {
+impl<'t, D: Dim, T: Term<D>, const MODE: u8, O: RateOut<D>> RhsPass<'t, D, T, MODE, O> {
     /// The pass for `terms`.
     pub fn new(terms: &'t T) -> Self {
         RhsPass {
@@ -39,9 +62,11 @@ impl<'t, D: Dim, T: Term<D>, const MODE: u8> RhsPass<'t, D, T, MODE> {
     };
 }
 
-impl<'t, D: Dim, T: Term<D>, const MODE: u8> PairPass<D> for RhsPass<'t, D, T, MODE> {
+impl<'t, D: Dim, T: Term<D>, const MODE: u8, O: RateOut<D>> PairPass<D>
+    for RhsPass<'t, D, T, MODE, O>
+{
     type Acc = RatePair<D>;
-    type Out = RatePair<D>;
+    type Out = O;
     #[inline(always)]
     fn active(&self, f: &Fields<'_, D>, i: usize) -> bool {
         f.is_fluid(i)
@@ -56,7 +81,7 @@ impl<'t, D: Dim, T: Term<D>, const MODE: u8> PairPass<D> for RhsPass<'t, D, T, M
             .pair_mode(Self::MODE_VALUE, f, g, &mut acc.q, &mut acc.d);
     }
     #[inline(always)]
-    fn finish(&self, f: &Fields<'_, D>, i: usize, mut acc: RatePair<D>, out: &mut RatePair<D>) {
+    fn finish(&self, f: &Fields<'_, D>, i: usize, mut acc: RatePair<D>, out: &mut O) {
         self.terms
             .particle_mode(Self::MODE_VALUE, f, i, &mut acc.q, &mut acc.d);
         // Advection velocity: dx/dt = u + δu (+ any correction the terms added).
@@ -64,10 +89,6 @@ impl<'t, D: Dim, T: Term<D>, const MODE: u8> PairPass<D> for RhsPass<'t, D, T, M
         if let Some(du) = f.aux.delta_u.get(i) {
             acc.q.dx += *du;
         }
-        match Self::MODE_VALUE {
-            // Keep the frozen D of the first stage.
-            EvalMode::StandardOnly => out.q = acc.q,
-            _ => *out = acc,
-        }
+        O::put(acc, out);
     }
 }

@@ -168,6 +168,15 @@ impl<D: Dim> State<D> {
         }
     }
 
+    /// Keeps the particles whose `keep` entry is true, in order.
+    pub fn retain(&mut self, keep: &[bool]) {
+        retain_mask(&mut self.x, keep);
+        retain_mask(&mut self.u, keep);
+        retain_mask(&mut self.rho, keep);
+        retain_mask(&mut self.p, keep);
+        retain_mask(&mut self.m, keep);
+    }
+
     /// Applies the permutation `order` (new index k holds old particle `order[k]`)
     /// in place (see [`permute_in_place`]); `done` is its reusable bit set.
     pub fn permute(&mut self, order: &[u32], done: &mut Vec<u64>) {
@@ -177,6 +186,20 @@ impl<D: Dim> State<D> {
         permute_in_place(&mut self.p, order, done);
         permute_in_place(&mut self.m, order, done);
     }
+}
+
+/// Keeps the elements of `v` whose `keep` entry is true, in order. An empty `v`
+/// (a field no term asked for) stays empty.
+pub fn retain_mask<T>(v: &mut Vec<T>, keep: &[bool]) {
+    if v.is_empty() {
+        return;
+    }
+    assert_eq!(v.len(), keep.len(), "mask of another length");
+    let mut k = 0;
+    v.retain(|_| {
+        k += 1;
+        keep[k - 1]
+    });
 }
 
 /// Applies `order` (new index k holds old element `order[k]`) to `v` in place by
@@ -214,6 +237,21 @@ mod tests {
     use super::*;
     use crate::dim::D2;
     use glam::DVec2;
+
+    #[test]
+    fn retain_keeps_the_marked_particles_in_order() {
+        let mut s = State::<D2>::default();
+        for i in 0..5 {
+            s.push(DVec2::splat(i as f64), DVec2::X, i as f64, 0.0, 1.0);
+        }
+        s.retain(&[true, false, true, true, false]);
+        assert_eq!(s.len(), 3);
+        assert_eq!(s.rho, vec![0.0, 2.0, 3.0]);
+        assert_eq!(s.x[2], DVec2::splat(3.0));
+        let mut empty: Vec<f64> = Vec::new();
+        retain_mask(&mut empty, &[true, false]);
+        assert!(empty.is_empty());
+    }
 
     #[test]
     fn permutation_moves_every_field() {

@@ -1,16 +1,19 @@
 //! The interface between a time integrator and the particle system it advances.
 
 use crate::dim::Dim;
-use crate::rhs::RatePair;
-use crate::state::{Evolved, State};
+use crate::state::{Evolved, Rates, State};
 use crate::term::EvalMode;
 
 /// Mutable access to the state together with read access to the latest rates.
 pub struct Parts<'a, D: Dim> {
     /// The integrated fields.
     pub state: &'a mut State<D>,
-    /// Rates of the latest evaluation.
-    pub rates: &'a [RatePair<D>],
+    /// Rates of the latest evaluation: Q + D after a combined one, Q after a
+    /// split or standard-only one.
+    pub rates: &'a [Rates<D>],
+    /// The frozen D of the latest split evaluation (empty when the system has
+    /// made none).
+    pub frozen: &'a [Rates<D>],
     /// Which particles are advanced (fluid), which stay (walls).
     pub advance: &'a [bool],
     /// Which scalar fields are integrated.

@@ -42,7 +42,8 @@ pub struct PairGeom<D: Dim> {
 /// active term asked for it through [`Needs`].
 #[derive(Clone, Debug, Default)]
 pub struct Aux<D: Dim> {
-    /// Renormalisation matrix L_i = [Σ_j (x_j − x_i) ⊗ ∇_iW_ij V_j]⁻¹ (Randles & Libersky 1996).
+    /// Renormalisation matrix L_i = [Σ_j (x_j − x_i) ⊗ ∇_iW_ij V_j]⁻¹ (Randles &
+    /// Libersky 1996); filled only when a term asks for [`Needs::L_MATRIX`].
     pub l_matrix: Vec<D::M>,
     /// Smallest eigenvalue λ_i of L_i⁻¹ (≈ 1 in the bulk, small at a free surface).
     pub lambda: Vec<f64>,
@@ -64,6 +65,24 @@ pub struct Aux<D: Dim> {
     pub nu_t: Vec<f64>,
 }
 
+impl<D: Dim> Aux<D> {
+    /// Keeps the entries of the particles whose `keep` entry is true (every
+    /// field that is filled), in order.
+    pub fn retain(&mut self, keep: &[bool]) {
+        use crate::state::retain_mask;
+        retain_mask(&mut self.l_matrix, keep);
+        retain_mask(&mut self.lambda, keep);
+        retain_mask(&mut self.grad_rho, keep);
+        retain_mask(&mut self.grad_p, keep);
+        retain_mask(&mut self.grad_u, keep);
+        retain_mask(&mut self.normal, keep);
+        retain_mask(&mut self.div_u, keep);
+        retain_mask(&mut self.delta_u, keep);
+        retain_mask(&mut self.free_surface, keep);
+        retain_mask(&mut self.nu_t, keep);
+    }
+}
+
 /// Per-particle quantities derived from the state once per evaluation, so that
 /// the pair loop does no divisions for them.
 #[derive(Clone, Debug, Default)]
@@ -72,8 +91,12 @@ pub struct Derived {
     pub vol: Vec<f64>,
     /// p/ρ².
     pub p_rho2: Vec<f64>,
-    /// Sound speed c(ρ).
+    /// Sound speed c(ρ); empty when the equation of state gives one sound speed
+    /// for every density ([`Derived::c_uniform`]).
     pub c: Vec<f64>,
+    /// The sound speed of an equation of state whose sound speed does not depend
+    /// on ρ.
+    pub c_uniform: f64,
 }
 
 impl Derived {
@@ -89,18 +112,29 @@ impl Derived {
         let n = rho.len();
         self.vol.resize(n, 0.0);
         self.p_rho2.resize(n, 0.0);
-        self.c.resize(n, 0.0);
         self.vol
             .par_iter_mut()
             .zip(self.p_rho2.par_iter_mut())
-            .zip(self.c.par_iter_mut())
             .enumerate()
             .with_min_len(4096)
-            .for_each(|(i, ((v, pr), c))| {
+            .for_each(|(i, (v, pr))| {
                 *v = m[i] / rho[i];
                 *pr = p[i] / (rho[i] * rho[i]);
-                *c = eos.sound_speed(rho[i]);
             });
+        match eos.uniform_sound_speed() {
+            Some(c) => {
+                self.c = Vec::new();
+                self.c_uniform = c;
+            }
+            None => {
+                self.c.resize(n, 0.0);
+                self.c
+                    .par_iter_mut()
+                    .enumerate()
+                    .with_min_len(4096)
+                    .for_each(|(i, c)| *c = eos.sound_speed(rho[i]));
+            }
+        }
     }
 }
 
@@ -150,7 +184,10 @@ impl<'a, D: Dim> Fields<'a, D> {
     /// Sound speed c_i from the equation of state.
     #[inline(always)]
     pub fn c(&self, i: usize) -> f64 {
-        self.derived.c[i]
+        match self.derived.c.get(i) {
+            Some(c) => *c,
+            None => self.derived.c_uniform,
+        }
     }
     /// True for fluid particles.
     #[inline(always)]
@@ -166,7 +203,8 @@ pub struct Needs(pub u32);
 impl Needs {
     /// Nothing.
     pub const NONE: Needs = Needs(0);
-    /// Renormalisation matrix and λ.
+    /// The renormalisation pre-pass and λ (the matrix is kept only with
+    /// [`Needs::L_MATRIX`]).
     pub const RENORMALISATION: Needs = Needs(1);
     /// Renormalised density gradient (implies the matrix).
     pub const GRAD_RHO: Needs = Needs(2 | 1);
@@ -180,6 +218,11 @@ impl Needs {
     pub const DELTA_U: Needs = Needs(32);
     /// Velocity divergence.
     pub const DIV_U: Needs = Needs(64);
+    /// The renormalisation matrix L_i itself, kept per particle in
+    /// [`Aux::l_matrix`] (implies the pre-pass). No built-in term reads it: the
+    /// pre-pass uses L_i for the gradients and λ_i without storing it unless a
+    /// term asks.
+    pub const L_MATRIX: Needs = Needs(128 | 1);
     /// Union.
     pub const fn union(self, o: Needs) -> Needs {
         Needs(self.0 | o.0)

@@ -31,7 +31,7 @@ pub fn step<D: Dim, S: System<D>>(
         let parts = sys.parts();
         w0.snapshot_from(parts.state, parts.evolved);
         prev.clear();
-        prev.extend(parts.rates.iter().map(|r| r.q));
+        prev.extend_from_slice(parts.rates);
         let pr: &[Rates<D>] = prev;
         apply(parts, w0, dt, true, |i| {
             let mut r = pr[i];
@@ -47,7 +47,7 @@ pub fn step<D: Dim, S: System<D>>(
         let rates = parts.rates;
         let pr: &[Rates<D>] = prev;
         apply(parts, w0, dt, false, |i| {
-            let mut r = pr[i].add_scaled(&rates[i].q, 1.0);
+            let mut r = pr[i].add_scaled(&rates[i], 1.0);
             r.du *= 0.5;
             r.drho *= 0.5;
             r.dp *= 0.5;

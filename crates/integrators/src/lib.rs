@@ -57,7 +57,10 @@ pub struct Integrator<D: Dim> {
     /// Which scheme.
     pub kind: IntegratorKind,
     w0: State<D>,
+    /// The previous rates (kick-drift-kick).
     k: Vec<Rates<D>>,
+    /// The final combination built through the stages (RK4).
+    acc: State<D>,
 }
 
 impl<D: Dim> Integrator<D> {
@@ -67,6 +70,7 @@ impl<D: Dim> Integrator<D> {
             kind,
             w0: State::default(),
             k: Vec::new(),
+            acc: State::default(),
         }
     }
 
@@ -82,7 +86,7 @@ impl<D: Dim> Integrator<D> {
         match self.kind {
             IntegratorKind::Symplectic => kick_drift_kick::step(sys, dt, &mut self.w0, &mut self.k),
             IntegratorKind::PredictorCorrector => predictor_corrector::step(sys, dt, &mut self.w0),
-            IntegratorKind::Rk4 => rk4_frozen::step(sys, dt, &mut self.w0, &mut self.k),
+            IntegratorKind::Rk4 => rk4_frozen::step(sys, dt, &mut self.w0, &mut self.acc),
         }
     }
 }

@@ -15,22 +15,23 @@
 //! M. Antuono, A. Colagrossi, S. Marrone, "Numerical diffusive terms in
 //! weakly-compressible SPH schemes", Comput. Phys. Commun. 183 (2012) 2570–2580.
 
-use crate::update::apply;
-use sph_core::{Dim, EvalMode, Rates, State, System};
+use crate::update::{accumulate, apply};
+use sph_core::{Dim, EvalMode, State, System};
 
-/// One RK4 step with frozen diffusion.
-pub fn step<D: Dim, S: System<D>>(sys: &mut S, dt: f64, w0: &mut State<D>, k: &mut Vec<Rates<D>>) {
+/// One RK4 step with frozen diffusion. `w0` receives w⁽⁰⁾; `acc` builds w⁽⁴⁾
+/// stage by stage, w⁽⁰⁾ + [Q(w⁽⁰⁾) + 2Q(w⁽¹⁾) + 2Q(w⁽²⁾)] Δt/6 + D(w⁽⁰⁾) Δt, so
+/// that no stage's Q needs to be kept.
+pub fn step<D: Dim, S: System<D>>(sys: &mut S, dt: f64, w0: &mut State<D>, acc: &mut State<D>) {
     let t = sys.time();
     sys.evaluate(EvalMode::Split);
     {
         let parts = sys.parts();
-        w0.snapshot_from(parts.state, parts.evolved);
-        k.clear();
-        k.extend(parts.rates.iter().map(|r| r.q));
-        let rates = parts.rates;
-        apply(parts, w0, 0.5 * dt, true, |i| {
-            rates[i].q.add_scaled(&rates[i].d, 1.0)
-        });
+        let (ev, adv) = (parts.evolved, parts.advance);
+        w0.snapshot_from(parts.state, ev);
+        acc.snapshot_from(parts.state, ev);
+        let (q, d) = (parts.rates, parts.frozen);
+        accumulate(acc, adv, ev, dt, |i| d[i].add_scaled(&q[i], 1.0 / 6.0));
+        apply(parts, w0, 0.5 * dt, true, |i| q[i].add_scaled(&d[i], 1.0));
     }
     // Stages 2 and 3 (weights 2), stage 4 (weight 1) with its final combination.
     for (stage, (t_eval, h_next)) in [(0.5, 0.5), (0.5, 1.0), (1.0, 1.0)].into_iter().enumerate() {
@@ -38,22 +39,13 @@ pub fn step<D: Dim, S: System<D>>(sys: &mut S, dt: f64, w0: &mut State<D>, k: &m
         sys.set_time(t + t_eval * dt);
         sys.evaluate(EvalMode::StandardOnly);
         let parts = sys.parts();
-        let rates = parts.rates;
-        let last = stage == 2;
-        let weight = if last { 1.0 } else { 2.0 };
-        for (ki, r) in k.iter_mut().zip(rates.iter()) {
-            *ki = ki.add_scaled(&r.q, weight);
-        }
-        let ks: &[Rates<D>] = k;
-        if last {
-            apply(parts, w0, dt, true, |i| {
-                Rates::ZERO
-                    .add_scaled(&ks[i], 1.0 / 6.0)
-                    .add_scaled(&rates[i].d, 1.0)
-            });
+        let (q, d) = (parts.rates, parts.frozen);
+        if stage == 2 {
+            apply(parts, acc, dt / 6.0, true, |i| q[i]);
         } else {
+            accumulate(acc, parts.advance, parts.evolved, dt / 3.0, |i| q[i]);
             apply(parts, w0, h_next * dt, true, |i| {
-                rates[i].q.add_scaled(&rates[i].d, 1.0)
+                q[i].add_scaled(&d[i], 1.0)
             });
         }
     }

@@ -5,12 +5,13 @@
 //! x = x0 cos ωt, u = −x0 ω sin ωt, ρ = ρ0 exp(−(x − x0)).
 
 use glam::DVec2;
-use sph_core::{Dim, EvalMode, Evolved, Parts, RatePair, Rates, State, System, D2};
+use sph_core::{Dim, EvalMode, Evolved, Parts, Rates, State, System, D2};
 use sph_integrators::{Integrator, IntegratorKind};
 
 struct Oscillators {
     state: State<D2>,
-    rates: Vec<RatePair<D2>>,
+    rates: Vec<Rates<D2>>,
+    frozen: Vec<Rates<D2>>,
     advance: Vec<bool>,
     valid: bool,
     t: f64,
@@ -37,9 +38,9 @@ impl System<D2> for Oscillators {
                 ..Rates::ZERO
             };
             match mode {
-                EvalMode::Combined => self.rates[i].q = q.add_scaled(&d, 1.0),
-                EvalMode::Split => self.rates[i] = RatePair { q, d },
-                EvalMode::StandardOnly => self.rates[i].q = q,
+                EvalMode::Combined => self.rates[i] = q.add_scaled(&d, 1.0),
+                EvalMode::Split => (self.rates[i], self.frozen[i]) = (q, d),
+                EvalMode::StandardOnly => self.rates[i] = q,
             }
         }
         self.valid = true;
@@ -51,6 +52,7 @@ impl System<D2> for Oscillators {
         Parts {
             state: &mut self.state,
             rates: &self.rates,
+            frozen: &self.frozen,
             advance: &self.advance,
             evolved: Evolved {
                 rho: true,
@@ -92,7 +94,8 @@ fn run(kind: IntegratorKind, steps: usize, kappa: f64) -> (Vec<f64>, f64) {
     let x0: Vec<f64> = s.x.iter().map(|x| x.x).collect();
     let mut sys = Oscillators {
         state: s,
-        rates: vec![RatePair::default(); n],
+        rates: vec![Rates::default(); n],
+        frozen: vec![Rates::default(); n],
         advance: vec![true; n],
         valid: false,
         t: 0.0,

@@ -22,6 +22,33 @@ impl<D: Dim> CellList<D> {
         self.run_range(kernel, f, pass, 0, out);
     }
 
+    /// [`CellList::run_pass`] into two arrays: `put(output, &mut a[i], &mut b[i])`
+    /// for every active particle (a pass whose output has two parts that are
+    /// stored apart, such as the split right-hand side's Q and D).
+    pub fn run_pass_zip<K: Kernel, P: PairPass<D>, A: Send, B: Send>(
+        &self,
+        kernel: &K,
+        f: &Fields<'_, D>,
+        pass: &P,
+        a: &mut [A],
+        b: &mut [B],
+        put: impl Fn(P::Out, &mut A, &mut B) + Sync,
+    ) where
+        P::Out: Default,
+    {
+        a.par_iter_mut()
+            .zip(b.par_iter_mut())
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .for_each(|(i, (x, y))| {
+                if pass.active(f, i) {
+                    let mut o = P::Out::default();
+                    self.gather(kernel, f, pass, i, &mut o);
+                    put(o, x, y);
+                }
+            });
+    }
+
     /// Particles `start..start + out.len()` in parallel, into `out`.
     fn run_range<K: Kernel, P: PairPass<D>>(
         &self,

@@ -3,8 +3,9 @@
 use crate::setup::ParticleSet;
 use rayon::prelude::*;
 use sph_core::{
-    permute_in_place, Aux, Derived, Dim, Eos, EquationOfState, EvalMode, Evolved, Fields, Kind,
-    Needs, Parts, RatePair, RhsPass, ShapeVisitor, Shaped, State, System, Term, Vector,
+    permute_in_place, retain_mask, Aux, Derived, Dim, Eos, EquationOfState, EvalMode, Evolved,
+    Fields, Kind, Needs, Parts, RatePair, Rates, RhsPass, ShapeVisitor, Shaped, State, System,
+    Term, Vector,
 };
 use sph_diffusion::{DensityFilter, Mls, Shepard};
 use sph_kernels::Kernel;
@@ -89,7 +90,12 @@ pub struct Simulation<D: Dim, K: Kernel, T: Term<D>> {
     advance: Vec<bool>,
     u_visc: Vec<D::V>,
     derived: Derived,
-    rates: Vec<RatePair<D>>,
+    /// Q + D after a combined evaluation, Q after a split or standard-only one.
+    rates: Vec<Rates<D>>,
+    /// The frozen D of the latest split evaluation (allocated at the first).
+    frozen: Vec<Rates<D>>,
+    /// Whether `frozen` belongs to the current step (no combined evaluation since).
+    frozen_current: bool,
     rates_valid: bool,
     wall_out: Vec<WallState<D>>,
     /// Index and state of every wall particle from the latest wall pre-pass.
@@ -145,8 +151,10 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         let evolved = terms.evolves();
         let mut aux = Aux::<D>::default();
         if needs.any(Needs::RENORMALISATION) {
-            aux.l_matrix = vec![Default::default(); n];
             aux.lambda = vec![1.0; n];
+        }
+        if needs.contains(Needs::L_MATRIX) {
+            aux.l_matrix = vec![Default::default(); n];
         }
         let zeros = |on: bool| if on { vec![D::V::ZERO; n] } else { Vec::new() };
         aux.grad_rho = zeros(needs.contains(Needs::GRAD_RHO));
@@ -176,7 +184,9 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
             evaluations: 0,
             timers: Timers::default(),
             advance,
-            rates: vec![RatePair::default(); n],
+            rates: vec![Rates::ZERO; n],
+            frozen: Vec::new(),
+            frozen_current: false,
             rates_valid: false,
             wall_out: if config.wall.is_some() {
                 vec![WallState::default(); PREPASS_BLOCK.min(n.max(1))]
@@ -245,9 +255,26 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         self.delta_plus.as_ref()
     }
 
-    /// Rates of the latest evaluation.
-    pub fn rates(&self) -> &[RatePair<D>] {
-        &self.rates
+    /// A copy of the rates of the latest evaluation, per particle: `q` as in
+    /// [`Parts::rates`], `d` the frozen D of the step's split evaluation (zero
+    /// after a combined one). For inspection; the integrators borrow them
+    /// through [`System::parts`].
+    pub fn rates(&self) -> Vec<RatePair<D>> {
+        (0..self.len())
+            .map(|i| RatePair {
+                q: self.rates[i],
+                d: self.frozen_rate(i),
+            })
+            .collect()
+    }
+
+    /// The frozen D of particle `i` in the current step, or zero.
+    fn frozen_rate(&self, i: usize) -> Rates<D> {
+        if self.frozen_current {
+            self.frozen[i]
+        } else {
+            Rates::ZERO
+        }
     }
 
     /// Called before each step: when the neighbour list is stale, wraps periodic
@@ -259,6 +286,12 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         if !self.rebuilt_mid_step && !self.cells.needs_rebuild(&self.state.x) {
             return;
         }
+        self.rebuild();
+    }
+
+    /// Wraps periodic positions, rebuilds the list and reorders every
+    /// per-particle array by cell.
+    fn rebuild(&mut self) {
         self.rebuilt_mid_step = false;
         let t0 = Instant::now();
         let g = self.cells.grid.clone();
@@ -271,9 +304,38 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         permute_in_place(&mut self.id, order, done);
         permute_in_place(&mut self.advance, order, done);
         permute_in_place(&mut self.rates, order, done);
+        if !self.frozen.is_empty() {
+            permute_in_place(&mut self.frozen, order, done);
+        }
         self.cells.reordered(&self.state.x);
         self.build_list();
         self.timers.neighbours += t0.elapsed();
+    }
+
+    /// Takes the particles `remove` (indices, any order) out of the simulation:
+    /// every per-particle array keeps the others in order, the neighbour list
+    /// is rebuilt, the walls are extrapolated again and the rates are marked
+    /// stale (the next step evaluates them afresh). For fluid particles that
+    /// left the domain (see the runner's lost particles).
+    pub fn remove_particles(&mut self, remove: &[usize]) {
+        if remove.is_empty() {
+            return;
+        }
+        let mut keep = vec![true; self.len()];
+        for &i in remove {
+            keep[i] = false;
+        }
+        self.state.retain(&keep);
+        retain_mask(&mut self.kind, &keep);
+        retain_mask(&mut self.id, &keep);
+        retain_mask(&mut self.advance, &keep);
+        retain_mask(&mut self.u_visc, &keep);
+        retain_mask(&mut self.rates, &keep);
+        retain_mask(&mut self.frozen, &keep);
+        self.aux.retain(&keep);
+        self.rebuild();
+        self.state_changed();
+        self.wall_pass();
     }
 
     /// Builds the Verlet list and marks which wall particles have a fluid particle
@@ -436,15 +498,27 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
     /// wall, renormalisation and shifting pre-passes; exposed for benchmarks).
     pub fn pair_pass(&mut self, mode: EvalMode) {
         let t0 = Instant::now();
+        let n = self.len();
+        if mode == EvalMode::Split {
+            self.frozen.resize(n, Rates::ZERO);
+        }
         let mut rates = std::mem::take(&mut self.rates);
+        let mut frozen = std::mem::take(&mut self.frozen);
         self.terms.with_shape(RhsVisitor {
             cells: &self.cells,
             kernel: &self.kernel,
             f: self.fields(),
             mode,
             rates: &mut rates,
+            frozen: &mut frozen,
         });
         self.rates = rates;
+        self.frozen = frozen;
+        match mode {
+            EvalMode::Split => self.frozen_current = true,
+            EvalMode::Combined => self.frozen_current = false,
+            EvalMode::StandardOnly => {}
+        }
         self.timers.pairs += t0.elapsed();
     }
 
@@ -456,12 +530,11 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
 
     /// Largest |du/dt| over fluid particles in the latest rates.
     pub fn max_acceleration(&self) -> f64 {
-        self.rates
-            .par_iter()
-            .zip(self.kind.par_iter())
+        (0..self.len())
+            .into_par_iter()
             .with_min_len(4096)
-            .filter(|(_, k)| **k == Kind::Fluid)
-            .map(|(r, _)| (r.q.du + r.d.du).norm2())
+            .filter(|&i| self.kind[i] == Kind::Fluid)
+            .map(|i| (self.rates[i].du + self.frozen_rate(i).du).norm2())
             .reduce(|| 0.0, f64::max)
             .sqrt()
     }
@@ -509,6 +582,11 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> System<D> for Simulation<D, K, T> {
         Parts {
             state: &mut self.state,
             rates: &self.rates,
+            frozen: if self.frozen_current {
+                &self.frozen
+            } else {
+                &[]
+            },
             advance: &self.advance,
             evolved: self.evolved,
         }
@@ -556,7 +634,8 @@ struct RhsVisitor<'a, D: Dim, K: Kernel> {
     kernel: &'a K,
     f: Fields<'a, D>,
     mode: EvalMode,
-    rates: &'a mut [RatePair<D>],
+    rates: &'a mut [Rates<D>],
+    frozen: &'a mut [Rates<D>],
 }
 
 impl<D: Dim, K: Kernel> ShapeVisitor<D> for RhsVisitor<'_, D, K> {
@@ -564,9 +643,12 @@ impl<D: Dim, K: Kernel> ShapeVisitor<D> for RhsVisitor<'_, D, K> {
     fn visit<T: Term<D>>(self, t: &T) {
         let (c, k, f, r) = (self.cells, self.kernel, &self.f, self.rates);
         match self.mode {
-            EvalMode::Combined => c.run_pass(k, f, &RhsPass::<D, T, 0>::new(t), r),
-            EvalMode::Split => c.run_pass(k, f, &RhsPass::<D, T, 1>::new(t), r),
-            EvalMode::StandardOnly => c.run_pass(k, f, &RhsPass::<D, T, 2>::new(t), r),
+            EvalMode::Combined => c.run_pass(k, f, &RhsPass::<D, T, 0, Rates<D>>::new(t), r),
+            EvalMode::StandardOnly => c.run_pass(k, f, &RhsPass::<D, T, 2, Rates<D>>::new(t), r),
+            EvalMode::Split => {
+                let pass = RhsPass::<D, T, 1, RatePair<D>>::new(t);
+                c.run_pass_zip(k, f, &pass, r, self.frozen, |o, q, d| (*q, *d) = (o.q, o.d));
+            }
         }
     }
 }

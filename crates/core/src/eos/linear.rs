@@ -39,4 +39,7 @@ impl EquationOfState for LinearEos {
     fn rho0(&self) -> f64 {
         self.rho0
     }
+    fn uniform_sound_speed(&self) -> Option<f64> {
+        Some(self.c0)
+    }
 }

@@ -18,6 +18,11 @@ pub trait EquationOfState: Send + Sync {
     fn c0(&self) -> f64;
     /// Reference density ρ0.
     fn rho0(&self) -> f64;
+    /// The sound speed when it does not depend on ρ (the linear law), so that it
+    /// need not be stored per particle.
+    fn uniform_sound_speed(&self) -> Option<f64> {
+        None
+    }
 }
 
 /// The equations of state a scene can select.
@@ -62,6 +67,12 @@ impl EquationOfState for Eos {
         match self {
             Eos::Linear(e) => e.rho0,
             Eos::Tait(e) => e.rho0,
+        }
+    }
+    fn uniform_sound_speed(&self) -> Option<f64> {
+        match self {
+            Eos::Linear(e) => e.uniform_sound_speed(),
+            Eos::Tait(e) => e.uniform_sound_speed(),
         }
     }
 }
