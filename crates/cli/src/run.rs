@@ -155,6 +155,13 @@ pub fn run(a: RunArgs) -> ExitCode {
         summary.particle_steps_per_second / 1e6,
         summary.status
     );
+    let lost = report.outcome.lost;
+    if let Some(t) = lost.first_time {
+        println!(
+            "{} fluid particles (mass {:.4}) left the domain through open sides and were taken out, the first at t = {t:.4}",
+            lost.particles, lost.mass
+        );
+    }
     match report.outcome.status {
         Status::Ok => ExitCode::SUCCESS,
         Status::Unstable => {

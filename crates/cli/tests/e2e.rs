@@ -114,9 +114,10 @@ fn dambreak_runs_and_its_outputs_read_back() {
     assert_eq!(rec.diagnostics.len(), 21);
     let series = std::fs::read_to_string(out.join("series.csv")).unwrap();
     let header = series.lines().next().unwrap();
+    // The built-in columns, the probes, then the lost particles' account.
     assert_eq!(
         header,
-        "time,dt,kinetic_energy,potential_energy,mass,front,P1,P2,H_left"
+        "time,dt,kinetic_energy,potential_energy,mass,front,P1,P2,H_left,lost_particles,lost_mass,lost_energy"
     );
     assert_eq!(series.lines().count(), 22);
 

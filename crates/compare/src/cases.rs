@@ -335,7 +335,9 @@ impl Case {
             return s;
         };
         let e0 = first.kinetic_energy + first.potential_energy;
-        let e1 = last.kinetic_energy + last.potential_energy;
+        // The energy the lost particles carried out of the domain was not
+        // dissipated by the scheme.
+        let e1 = last.kinetic_energy + last.potential_energy + last.lost.energy;
         if e0.abs() > 0.0 {
             s.energy_error = Some((e1 - e0) / e0);
         }

@@ -51,8 +51,10 @@ pub struct RunRow {
     pub reason: Option<String>,
     /// Simulated time reached.
     pub t_reached: f64,
-    /// (m_end − m_0)/m_0.
+    /// (m_end + m_lost − m_0)/m_0 (the lost particles' mass counts as kept).
     pub mass_drift: f64,
+    /// Fluid particles taken out after leaving the domain through an open side.
+    pub lost_particles: usize,
     /// Accuracy figures, energy error and noise index.
     #[serde(flatten)]
     pub scores: Scores,
@@ -115,6 +117,7 @@ fn run_one(case: &Case, job: &Job, threads: usize, stop: Arc<AtomicBool>, p: &At
         reason: None,
         t_reached: 0.0,
         mass_drift: 0.0,
+        lost_particles: 0,
         scores: Scores::default(),
         cost_share: BTreeMap::new(),
         term_share: BTreeMap::new(),
@@ -158,9 +161,8 @@ fn run_one(case: &Case, job: &Job, threads: usize, stop: Arc<AtomicBool>, p: &At
     .into();
     row.reason = o.reason.clone();
     row.t_reached = o.t;
-    if o.mass.0 > 0.0 {
-        row.mass_drift = (o.mass.1 - o.mass.0) / o.mass.0;
-    }
+    row.mass_drift = o.mass_drift();
+    row.lost_particles = o.lost.particles;
     let tm = &r.timers;
     let phases = [
         ("neighbours", tm.neighbours),

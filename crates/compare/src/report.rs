@@ -48,10 +48,15 @@ fn fmt(v: Option<f64>) -> String {
 }
 
 fn status(r: &RunRow) -> String {
-    match r.status.as_str() {
+    let s = match r.status.as_str() {
         "ok" => "ok".into(),
         "error" => format!("error: {}", r.reason.clone().unwrap_or_default()),
         s => format!("{s} at t = {:.3} s", r.t_reached),
+    };
+    match r.lost_particles {
+        0 => s,
+        1 => format!("{s}, 1 particle lost"),
+        n => format!("{s}, {n} particles lost"),
     }
 }
 

@@ -50,6 +50,9 @@ impl RunOutputs {
         for n in probe_names {
             props.push_str(&format!(r#","{}":{{"type":"number"}}"#, n.replace('"', "")));
         }
+        props.push_str(
+            r#","lost_particles":{"type":"integer"},"lost_mass":{"type":"number"},"lost_energy":{"type":"number"}"#,
+        );
         let ds =
             format!(r#"{{"title":"sph.Diagnostics","type":"object","properties":{{{props}}}}}"#);
         let dschema = w
@@ -115,6 +118,9 @@ impl<D: Dim> Observer<D> for RunOutputs {
         for (k, v) in &d.probes {
             m.insert(k.clone(), serde_json::Value::from(*v));
         }
+        m.insert("lost_particles".into(), d.lost.particles.into());
+        m.insert("lost_mass".into(), d.lost.mass.into());
+        m.insert("lost_energy".into(), d.lost.energy.into());
         let bytes = serde_json::to_vec(&m).map_err(io::Error::other)?;
         let ch = self.diagnostics;
         self.write(ch, d.time, &bytes)

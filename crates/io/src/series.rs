@@ -1,4 +1,4 @@
-//! `series.csv`: `time,dt,kinetic_energy,potential_energy,mass,<probes...>`.
+//! `series.csv`: `time,dt,kinetic_energy,potential_energy,mass,<probes...>,lost_particles,lost_mass,lost_energy`.
 
 use sph_solver::Diagnostics;
 use std::fs::File;
@@ -18,7 +18,7 @@ impl SeriesWriter {
         for p in probes {
             write!(w, ",{p}")?;
         }
-        writeln!(w)?;
+        writeln!(w, ",lost_particles,lost_mass,lost_energy")?;
         w.flush()?;
         Ok(SeriesWriter { w })
     }
@@ -33,7 +33,8 @@ impl SeriesWriter {
         for (_, v) in &d.probes {
             write!(self.w, ",{v:.9e}")?;
         }
-        writeln!(self.w)?;
+        let l = &d.lost;
+        writeln!(self.w, ",{},{:.12e},{:.9e}", l.particles, l.mass, l.energy)?;
         self.w.flush()
     }
 

@@ -43,8 +43,14 @@ pub struct Summary {
     pub particle_steps_per_second: f64,
     /// fluid particles × steps / wall seconds.
     pub fluid_particle_steps_per_second: f64,
-    /// (m_end − m_start) / m_start over fluid particles.
+    /// (m_end + m_lost − m_start) / m_start over fluid particles (the mass of
+    /// lost particles counts as kept: it left the domain).
     pub mass_relative_drift: f64,
+    /// Fluid particles taken out of the run after leaving the domain through
+    /// an open side (a splash over a wall); see `sph_solver::lost`.
+    pub lost_particles: usize,
+    /// Their mass.
+    pub lost_mass: f64,
     /// `ok`, `unstable` or `interrupted`.
     pub status: Status,
     /// Why the run stopped, when not ok.
@@ -89,11 +95,9 @@ impl Summary {
             wall_seconds: o.wall_seconds,
             particle_steps_per_second: ps(r.particles.0),
             fluid_particle_steps_per_second: ps(r.particles.1),
-            mass_relative_drift: if o.mass.0 != 0.0 {
-                (o.mass.1 - o.mass.0) / o.mass.0
-            } else {
-                0.0
-            },
+            mass_relative_drift: o.mass_drift(),
+            lost_particles: o.lost.particles,
+            lost_mass: o.lost.mass,
             status: o.status,
             reason: o.reason.clone(),
             dt_min: o.dt_range.0,

@@ -306,7 +306,16 @@ pub fn validate(
     if let Some(s) = scene.snapshot_interval {
         c.positive(s, "snapshot_interval", "snapshot interval");
     }
-    let reserved = ["time", "dt", "kinetic_energy", "potential_energy", "mass"];
+    let reserved = [
+        "time",
+        "dt",
+        "kinetic_energy",
+        "potential_energy",
+        "mass",
+        "lost_particles",
+        "lost_mass",
+        "lost_energy",
+    ];
     for (k, pr) in scene.probes.iter().enumerate() {
         let p = format!("probes[{k}]");
         let name = pr.name();

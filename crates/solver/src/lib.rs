@@ -11,6 +11,7 @@
 mod assemble;
 pub mod channel_flows;
 pub mod drops;
+pub mod lost;
 pub mod memory;
 pub mod metrics;
 pub mod probes;
@@ -24,6 +25,7 @@ pub mod term_cost;
 
 pub use channel_flows::ChannelFlow;
 pub use drops::{DropState, FreeDrop};
+pub use lost::Lost;
 pub use probes::{hydrostatic_scales, wall_force, Diagnostics, HydrostaticScales, ProbeSet};
 pub use recorder::{FluidFields, Recorder, RestFigures};
 pub use runner::{run, Observer, Outcome, RunSettings, Snapshot, Status, TimeStep};
@@ -186,7 +188,7 @@ pub struct RunReport {
     pub outcome: Outcome,
     /// The composition.
     pub scheme: ResolvedScheme,
-    /// Particle counts (all, fluid).
+    /// Particle counts at the start (all, fluid).
     pub particles: (usize, usize),
     /// Right-hand-side evaluations.
     pub evaluations: usize,
@@ -278,18 +280,20 @@ fn run_with<D: Dim, K: Kernel, O: Observer<D>>(
     let resolved = resolve(scene, scheme, &sim, settings.time_step);
     let probes = ProbeSet::<D>::from_scene(scene);
     let mut integrator = Integrator::<D>::new(scheme.integrator);
+    // At the start: lost particles leave during the run.
+    let particles = (
+        sim.len(),
+        sim.kind
+            .iter()
+            .filter(|k| **k == sph_core::Kind::Fluid)
+            .count(),
+    );
     let outcome = run(&mut sim, &mut integrator, &probes, &settings, obs)
         .map_err(|e| format!("output: {e}"))?;
     Ok(RunReport {
         outcome,
         scheme: resolved,
-        particles: (
-            sim.len(),
-            sim.kind
-                .iter()
-                .filter(|k| **k == sph_core::Kind::Fluid)
-                .count(),
-        ),
+        particles,
         evaluations: sim.evaluations,
         timers: sim.timers,
         neighbour_builds: sim.cells.builds(),

@@ -1,6 +1,7 @@
 //! Probes and global diagnostics: energies, mass, point pressures, surge front,
 //! water heights.
 
+use crate::lost::Lost;
 use crate::simulation::Simulation;
 use sph_core::{Dim, Fields, Kind, PairGeom, PairPass, Rates, Shaped, System, Term, Vector};
 use sph_kernels::Kernel;
@@ -103,6 +104,17 @@ pub struct Diagnostics {
     pub mass: f64,
     /// Probe values by name.
     pub probes: Vec<(String, f64)>,
+    /// What the fluid particles taken out of the run so far carried.
+    pub lost: Lost,
+}
+
+/// Mechanical energy of one particle: ½ m |u|² and the potential of the body forces.
+pub fn particle_energy<D: Dim>(ps: &ProbeSet<D>, m: f64, x: D::V, u: D::V) -> (f64, f64) {
+    let mut pe = -m * ps.gravity.dot(x);
+    for (c, om) in &ps.central {
+        pe += 0.5 * m * om * om * (x - *c).norm2();
+    }
+    (0.5 * m * u.norm2(), pe)
 }
 
 fn energies<D: Dim, K: Kernel, T: Shaped<D>>(
@@ -115,13 +127,10 @@ fn energies<D: Dim, K: Kernel, T: Shaped<D>>(
         if sim.kind[i] != Kind::Fluid {
             continue;
         }
-        let mi = s.m[i];
-        ke += 0.5 * mi * s.u[i].norm2();
-        pe -= mi * ps.gravity.dot(s.x[i]);
-        for (c, om) in &ps.central {
-            pe += 0.5 * mi * om * om * (s.x[i] - *c).norm2();
-        }
-        m += mi;
+        let (k, p) = particle_energy(ps, s.m[i], s.x[i], s.u[i]);
+        ke += k;
+        pe += p;
+        m += s.m[i];
     }
     (ke, pe, m)
 }
@@ -181,6 +190,7 @@ pub fn diagnostics<D: Dim, K: Kernel, T: Shaped<D>>(
     sim: &Simulation<D, K, T>,
     ps: &ProbeSet<D>,
     dt: f64,
+    lost: &Lost,
 ) -> Diagnostics {
     let (ke, pe, mass) = energies(sim, ps);
     let s = &sim.state;
@@ -248,6 +258,7 @@ pub fn diagnostics<D: Dim, K: Kernel, T: Shaped<D>>(
         potential_energy: pe,
         mass,
         probes,
+        lost: *lost,
     }
 }
 

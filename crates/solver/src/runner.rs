@@ -1,7 +1,8 @@
 //! The time loop: adaptive time step, output schedule, instability detection and
 //! clean stops on interruption.
 
-use crate::probes::{diagnostics, Diagnostics, ProbeSet};
+use crate::lost::Lost;
+use crate::probes::{diagnostics, particle_energy, Diagnostics, ProbeSet};
 use crate::simulation::Simulation;
 use rayon::prelude::*;
 use sph_core::{Dim, Kind, Shaped, State, System, Vector};
@@ -30,7 +31,8 @@ pub struct TimeStep {
 pub enum Status {
     /// Reached the end time.
     Ok,
-    /// Stopped on a NaN, an out-of-band density or an escaped particle.
+    /// Stopped on a NaN, an out-of-band density, a particle that left the
+    /// domain through a wall, or too many lost particles.
     Unstable,
     /// Stopped by the user (Ctrl-C).
     Interrupted,
@@ -100,46 +102,108 @@ pub struct Outcome {
     pub t: f64,
     /// Wall-clock seconds of the time loop.
     pub wall_seconds: f64,
-    /// Mass at the start and at the end.
+    /// Fluid mass in the domain at the start and at the end.
     pub mass: (f64, f64),
+    /// The fluid particles taken out of the run (see [`crate::lost`]).
+    pub lost: Lost,
     /// Smallest and largest step used.
     pub dt_range: (f64, f64),
 }
 
-/// First fluid particle with a non-finite field, an out-of-band density or a
-/// position outside the domain: (index, description).
-fn first_bad<D: Dim, K: Kernel, T: Shaped<D>>(
+impl Outcome {
+    /// (m_end + m_lost − m_start) / m_start: the fluid mass the scheme did not
+    /// conserve (the mass of lost particles left the domain, it was not lost by
+    /// the scheme); 0 without fluid.
+    pub fn mass_drift(&self) -> f64 {
+        if self.mass.0 != 0.0 {
+            (self.mass.1 + self.lost.mass - self.mass.0) / self.mass.0
+        } else {
+            0.0
+        }
+    }
+}
+
+/// What the check after a step found: the first fluid particle with a
+/// non-finite field or an out-of-band density, and the fluid particles outside
+/// the domain (indices in order).
+struct Check {
+    bad: Option<(usize, String)>,
+    escaped: Vec<usize>,
+}
+
+fn check<D: Dim, K: Kernel, T: Shaped<D>>(
     sim: &Simulation<D, K, T>,
     rho0: f64,
     band: f64,
-) -> Option<(usize, String)> {
+) -> Check {
     let s = &sim.state;
     let g = &sim.cells.grid;
-    (0..s.len())
-        .into_par_iter()
-        .with_min_len(4096)
-        .filter(|&i| sim.kind[i] == Kind::Fluid)
-        .find_map_first(|i| {
-            let what = if !s.x[i].is_finite_vec() {
-                "position is not finite".to_string()
-            } else if !s.u[i].is_finite_vec() {
-                "velocity is not finite".to_string()
-            } else if !s.rho[i].is_finite() || !s.p[i].is_finite() {
-                format!("density {} / pressure {} not finite", s.rho[i], s.p[i])
-            } else if (s.rho[i] / rho0 - 1.0).abs() > band {
+    // None: healthy; Some(None): outside the domain; Some(Some(why)): failed.
+    let problem = |i: usize| -> Option<Option<String>> {
+        if sim.kind[i] != Kind::Fluid {
+            return None;
+        }
+        let what = if !s.x[i].is_finite_vec() {
+            "position is not finite".to_string()
+        } else if !s.u[i].is_finite_vec() {
+            "velocity is not finite".to_string()
+        } else if !s.rho[i].is_finite() || !s.p[i].is_finite() {
+            format!("density {} / pressure {} not finite", s.rho[i], s.p[i])
+        } else if (s.rho[i] / rho0 - 1.0).abs() > band {
+            format!(
+                "density {:.6} outside ρ0(1 ± {band}) = [{:.3}, {:.3}]",
+                s.rho[i],
+                rho0 * (1.0 - band),
+                rho0 * (1.0 + band)
+            )
+        } else if !g.contains(s.x[i], D::N) {
+            return Some(None);
+        } else {
+            return None;
+        };
+        Some(Some(what))
+    };
+    let all = || (0..s.len()).into_par_iter().with_min_len(4096);
+    // The common case, nothing found, allocates nothing.
+    if !all().any(|i| problem(i).is_some()) {
+        return Check {
+            bad: None,
+            escaped: Vec::new(),
+        };
+    }
+    let found: Vec<(usize, Option<String>)> =
+        all().filter_map(|i| problem(i).map(|p| (i, p))).collect();
+    let bad = found
+        .iter()
+        .find_map(|(i, w)| w.as_ref().map(|w| (*i, w.clone())));
+    let escaped = found
+        .iter()
+        .filter(|(_, w)| w.is_none())
+        .map(|(i, _)| *i)
+        .collect();
+    Check { bad, escaped }
+}
+
+/// Splits the escaped particles into those that came through a wall (the first
+/// one is a failure, described) and those lost through an open side.
+fn sort_escaped<D: Dim, K: Kernel, T: Shaped<D>>(
+    sim: &Simulation<D, K, T>,
+    escaped: &[usize],
+) -> Result<Vec<usize>, (usize, String)> {
+    for &i in escaped {
+        if let Some(w) = crate::lost::exit_wall(sim, i) {
+            return Err((
+                i,
                 format!(
-                    "density {:.6} outside ρ0(1 ± {band}) = [{:.3}, {:.3}]",
-                    s.rho[i],
-                    rho0 * (1.0 - band),
-                    rho0 * (1.0 + band)
-                )
-            } else if !g.contains(s.x[i], D::N) {
-                format!("particle left the domain at {:?}", D::to_xyz(s.x[i]))
-            } else {
-                return None;
-            };
-            Some((i, what))
-        })
+                    "particle left the domain at {:?} through a wall (wall particle {} at {:?})",
+                    D::to_xyz(sim.state.x[i]),
+                    sim.id[w],
+                    D::to_xyz(sim.state.x[w])
+                ),
+            ));
+        }
+    }
+    Ok(escaped.to_vec())
 }
 
 /// Runs `sim` from its current time to `settings.t_end`.
@@ -152,6 +216,8 @@ pub fn run<D: Dim, K: Kernel, T: Shaped<D>, O: Observer<D>>(
 ) -> std::io::Result<Outcome> {
     let start = Instant::now();
     let mass0 = total_mass(sim);
+    let fluid0 = sim.kind.iter().filter(|k| **k == Kind::Fluid).count();
+    let mut lost = Lost::default();
     let mut steps = 0usize;
     let mut dt_range = (f64::INFINITY, 0.0f64);
     let mut next_out = sim.time();
@@ -166,7 +232,7 @@ pub fn run<D: Dim, K: Kernel, T: Shaped<D>, O: Observer<D>>(
     loop {
         let t = sim.time();
         if t >= next_out - eps {
-            obs.diagnostics(&diagnostics(sim, probes, last_dt))?;
+            obs.diagnostics(&diagnostics(sim, probes, last_dt, &lost))?;
             next_out += settings.output_interval;
         }
         if t >= next_snap - eps {
@@ -179,7 +245,7 @@ pub fn run<D: Dim, K: Kernel, T: Shaped<D>, O: Observer<D>>(
         if settings.stop.load(Ordering::Relaxed) {
             status = Status::Interrupted;
             reason = Some(format!("interrupted at t = {t:.6}"));
-            obs.diagnostics(&diagnostics(sim, probes, last_dt))?;
+            obs.diagnostics(&diagnostics(sim, probes, last_dt, &lost))?;
             obs.snapshot(t, &snapshot(sim))?;
             break;
         }
@@ -197,7 +263,37 @@ pub fn run<D: Dim, K: Kernel, T: Shaped<D>, O: Observer<D>>(
         steps += 1;
         last_dt = dt;
         dt_range = (dt_range.0.min(dt), dt_range.1.max(dt));
-        if let Some((i, what)) = first_bad(sim, settings.rho0, settings.density_band) {
+        let found = check(sim, settings.rho0, settings.density_band);
+        let mut failure = found.bad;
+        let mut gone = Vec::new();
+        if failure.is_none() && !found.escaped.is_empty() {
+            match sort_escaped(sim, &found.escaped) {
+                Err(f) => failure = Some(f),
+                Ok(l) if lost.too_many(l.len(), fluid0) => {
+                    failure = Some((
+                        l[0],
+                        format!(
+                            "{} fluid particles lost through open sides of the domain, more than {} % of the fluid",
+                            lost.particles + l.len(),
+                            crate::lost::MAX_LOST_FRACTION * 100.0
+                        ),
+                    ))
+                }
+                Ok(l) => gone = l,
+            }
+        }
+        if !gone.is_empty() {
+            for &i in &gone {
+                let s = &sim.state;
+                let (k, p) = particle_energy(probes, s.m[i], s.x[i], s.u[i]);
+                lost.particles += 1;
+                lost.mass += s.m[i];
+                lost.energy += k + p;
+            }
+            lost.first_time.get_or_insert(sim.time());
+            sim.remove_particles(&gone);
+        }
+        if let Some((i, what)) = failure {
             status = Status::Unstable;
             reason = Some(format!(
                 "t = {:.6}: particle {} (fluid): {what}",
@@ -222,6 +318,7 @@ pub fn run<D: Dim, K: Kernel, T: Shaped<D>, O: Observer<D>>(
         t: sim.time(),
         wall_seconds: start.elapsed().as_secs_f64(),
         mass: (mass0, total_mass(sim)),
+        lost,
         dt_range: if steps == 0 { (0.0, 0.0) } else { dt_range },
     })
 }
@@ -265,7 +362,9 @@ pub fn time_step<D: Dim, K: Kernel, T: Shaped<D>>(
 /// the result does not depend on how the particles are currently ordered (a
 /// reordered sum of constant masses would differ from the initial one by round-off).
 fn total_mass<D: Dim, K: Kernel, T: Shaped<D>>(sim: &Simulation<D, K, T>) -> f64 {
-    let mut by_id = vec![0.0; sim.len()];
+    // Lost particles leave gaps in the ids.
+    let n = sim.id.iter().map(|&i| i as usize + 1).max().unwrap_or(0);
+    let mut by_id = vec![0.0; n];
     for k in 0..sim.len() {
         if sim.kind[k] == Kind::Fluid {
             by_id[sim.id[k] as usize] = sim.state.m[k];
