@@ -55,8 +55,11 @@ pub fn compare(a: CompareArgs) -> ExitCode {
         ));
     };
     let scene_file = folder.join("scene.ron");
-    // The case as written, for its ladder and reference.
-    let (scene0, _) = match run::load(&scene_file, "plain-wcsph", &a.set, a.t_end) {
+    let (names, explicit) = scheme_names(&a.schemes);
+    // The case as written, for its ladder and reference, loaded with the first
+    // scheme of the comparison (a `--set` of a scheme field applies to that
+    // scheme, not to one the comparison does not run).
+    let (scene0, _) = match run::load(&scene_file, &names[0], &a.set, a.t_end) {
         Ok(x) => x,
         Err(errs) => return config_errors(errs),
     };
@@ -73,7 +76,6 @@ pub fn compare(a: CompareArgs) -> ExitCode {
         return fail(format!("--resolutions: {bad} is not a positive spacing"));
     }
     let t_end = a.t_end.or(if a.quick { case.quick_t_end() } else { None });
-    let (names, explicit) = scheme_names(&a.schemes);
     // Every (resolution, scheme) is validated before anything runs; the finest
     // resolutions first, so that the longest runs do not finish last alone.
     let mut fine_first = ladder.clone();

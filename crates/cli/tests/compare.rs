@@ -123,6 +123,35 @@ fn a_run_that_blows_up_is_a_row_not_a_failure() {
 }
 
 #[test]
+fn a_scheme_field_set_for_the_compared_schemes_only_is_accepted() {
+    // δ-SPH's own viscosity field: plain WCSPH (which declares an artificial
+    // viscosity) rejects it, and the comparison does not run plain WCSPH.
+    let out = tmp("set-scheme-field");
+    let o = sph()
+        .args([
+            "compare",
+            "dambreak",
+            "--schemes",
+            "delta-sph",
+            "--resolutions",
+            "0.06",
+            "--t-end",
+            "0.02",
+            "--set",
+            "scheme.delta_sph_viscosity.alpha=0.05",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let m = metrics(&out);
+    assert_eq!(m["runs"][0]["scheme"], "delta-sph");
+    assert_eq!(m["runs"][0]["status"], "ok");
+}
+
+#[test]
 fn an_unknown_case_or_scheme_is_reported() {
     let o = sph()
         .args(["compare", "no-such-case", "--quiet"])
