@@ -50,3 +50,8 @@ micro-bench:
 # PySPH's dam_break_2d and ours side by side, 1 thread (installs PySPH in out/peers/venv)
 peers *ARGS:
     python3 validation/peers/pysph_dambreak.py {{ARGS}}
+
+# PySPH's taylor_green at nx = 50 on its lattice and on the lattice moved by Δx/4
+# (installs PySPH in out/peers/venv; figures as validation/taylor-green computes them)
+peers-taylor-green *ARGS:
+    python3 validation/peers/pysph_taylor_green.py {{ARGS}}

@@ -403,6 +403,8 @@ impl Case {
                     s.metrics
                         .insert("decay_rate_error".into(), e.decay_rate_error);
                     s.metrics.insert("l1_velocity".into(), e.l1_velocity);
+                    s.metrics
+                        .insert("l1_velocity_pysph".into(), e.l1_velocity_pysph);
                     s.metrics.insert("l1_pressure".into(), e.l1_pressure);
                 }
                 if let Some(ke) = rec.probe("ke") {

@@ -9,7 +9,10 @@
 //! * decay-rate error: the slope s of a least-squares fit of ln E_k(t) over the
 //!   run against the exact 2b, |s − 2b|/|2b|;
 //! * L1 velocity error at the last snapshot: Σ_i ||u_i| − |u_e(x_i)|| / N over
-//!   max |u_e| (the measure of PySPH's `taylor_green` example);
+//!   max |u_e| (`l1_velocity`), and the same sum over the mean Σ_i |u_e(x_i)| / N
+//!   (`l1_velocity_pysph`, the measure that PySPH's `taylor_green` example
+//!   computes in its post-processing; the mean of |u_e| over the square is 0.68 of
+//!   its maximum, so this figure reads 1.48 × the first);
 //! * L1 pressure error: Σ_i |(p_i − p̄) − p_e(x_i)| / N over max |p_e|, the mean p̄
 //!   removed because weakly-compressible pressure carries a free constant.
 
@@ -38,6 +41,9 @@ pub struct TaylorGreenErrors {
     pub decay_rate: f64,
     /// L1 velocity-magnitude error over max |u_e|.
     pub l1_velocity: f64,
+    /// L1 velocity-magnitude error over the mean |u_e| of the particles (PySPH's
+    /// measure).
+    pub l1_velocity_pysph: f64,
     /// L1 pressure error over max |p_e|.
     pub l1_pressure: f64,
 }
@@ -78,13 +84,14 @@ impl TaylorGreen {
         let tl = last.t;
         let np = last.x.len() as f64;
         let mean_p = last.p.iter().sum::<f64>() / np;
-        let (mut ev, mut ep) = (0.0, 0.0);
+        let (mut ev, mut ep, mut mean_se) = (0.0, 0.0, 0.0);
         for k in 0..last.x.len() {
             let [x, y, _] = last.x[k];
             let ue = self.velocity(x, y, tl);
             let se = (ue[0] * ue[0] + ue[1] * ue[1]).sqrt();
             let s = (last.u[k][0].powi(2) + last.u[k][1].powi(2)).sqrt();
             ev += (s - se).abs() / np;
+            mean_se += se / np;
             ep += ((last.p[k] - mean_p) - self.pressure(x, y, tl)).abs() / np;
         }
         let umax = self.u * (self.b() * tl).exp();
@@ -94,6 +101,7 @@ impl TaylorGreen {
             decay_rate_error: (slope - 2.0 * self.b()).abs() / (2.0 * self.b()).abs(),
             decay_rate: 0.5 * slope,
             l1_velocity: ev / umax,
+            l1_velocity_pysph: ev / mean_se,
             l1_pressure: ep / pmax,
         })
     }
