@@ -176,6 +176,8 @@ struct PointResult<'a> {
     /// figures (no crash, no silent NaN).
     stopped_cleanly: bool,
     reason: Option<&'a str>,
+    /// Fluid particles taken out after leaving the domain through an open side.
+    lost_particles: usize,
     noise_index: Option<f64>,
     steps: usize,
     wall_seconds: f64,
@@ -231,9 +233,13 @@ pub fn write(
                             .scores
                             .noise_index
                             .map_or(String::new(), |n| format!(", N {n:.2}"));
+                        let lost = match r.lost_particles {
+                            0 => String::new(),
+                            n => format!(", {n} lost"),
+                        };
                         let _ = write!(
                             md,
-                            " {}{noise} |",
+                            " {}{lost}{noise} |",
                             if r.ok() {
                                 "stable".to_string()
                             } else {
@@ -252,6 +258,7 @@ pub fn write(
                             stopped_cleanly: r.ok()
                                 || (r.status == "unstable" && r.reason.is_some()),
                             reason: r.reason.as_deref(),
+                            lost_particles: r.lost_particles,
                             noise_index: r.scores.noise_index,
                             steps: r.steps,
                             wall_seconds: r.wall_seconds,
@@ -274,7 +281,8 @@ pub fn write(
     let _ = writeln!(
         md,
         "Cells: `stable` when the run reached its end time, otherwise the status and the time it \
-         stopped; N is the noise index. {clean} of {} runs ended cleanly (reached the end, or \
+         stopped; \"k lost\": fluid particles taken out after leaving the domain \
+         through an open side; N is the noise index. {clean} of {} runs ended cleanly (reached the end, or \
          were stopped by the time loop's check with a reason).\n\n![stability map](stability_map.png)",
         results.len()
     );
