@@ -407,6 +407,9 @@ impl Case {
                         .insert("l1_velocity_pysph".into(), e.l1_velocity_pysph);
                     s.metrics.insert("l1_pressure".into(), e.l1_pressure);
                 }
+                if let Some(e) = exact.max_speed_decay_error(rec, "max_speed") {
+                    s.metrics.insert("decay_rate_error_max_speed".into(), e);
+                }
                 if let Some(ke) = rec.probe("ke") {
                     let k0 = ke[0];
                     if k0 > 0.0 {

@@ -7,7 +7,8 @@
 //!
 //! Figures:
 //! * decay-rate error: the slope s of a least-squares fit of ln E_k(t) over the
-//!   run against the exact 2b, |s − 2b|/|2b|;
+//!   run against the exact 2b, |s − 2b|/|2b|; and the same from ln max |u_i|(t)
+//!   against b ([`TaylorGreen::max_speed_decay_error`], PySPH's figure);
 //! * L1 velocity error at the last snapshot: Σ_i ||u_i| − |u_e(x_i)|| / N over
 //!   max |u_e| (`l1_velocity`), and the same sum over the mean Σ_i |u_e(x_i)| / N
 //!   (`l1_velocity_pysph`, the measure that PySPH's `taylor_green` example
@@ -63,6 +64,25 @@ impl TaylorGreen {
     pub fn pressure(&self, x: f64, y: f64, t: f64) -> f64 {
         let a = self.u * self.u * (2.0 * self.b() * t).exp();
         -self.rho0 * a * ((4.0 * PI * x).cos() + (4.0 * PI * y).cos()) / 4.0
+    }
+
+    /// |s − b|/|b|, s the least-squares slope of ln max_i |u_i|(t) over the rows
+    /// of the probe `max_speed` (the decay-rate figure quoted for PySPH, whose
+    /// example records the largest speed); `None` without three positive rows.
+    pub fn max_speed_decay_error(&self, rec: &Recorder, max_speed: &str) -> Option<f64> {
+        let v = rec.probe(max_speed)?;
+        let pts: Vec<(f64, f64)> = rec
+            .times()
+            .iter()
+            .zip(&v)
+            .filter(|(_, v)| **v > 0.0)
+            .map(|(t, v)| (*t, v.ln()))
+            .collect();
+        if pts.len() < 3 {
+            return None;
+        }
+        let (slope, _, _) = crate::metrics::line_fit(&pts)?;
+        Some((slope - self.b()).abs() / self.b().abs())
     }
 
     /// The figures of a recorded run; `ke` names the kinetic-energy probe.

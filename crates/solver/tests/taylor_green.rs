@@ -9,7 +9,7 @@ use std::path::Path;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
-fn errors(preset: &str) -> TaylorGreenErrors {
+fn errors(preset: &str) -> (TaylorGreenErrors, f64) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let text = std::fs::read_to_string(root.join("validation/taylor-green/scene.ron")).unwrap();
     let set = [("dx".to_string(), "0.04".to_string())];
@@ -32,15 +32,16 @@ fn errors(preset: &str) -> TaylorGreenErrors {
         rho0: scene.fluid.rho0,
     };
     let e = exact.errors(&rec, "ke").unwrap();
-    eprintln!("{preset}: {e:?}");
-    e
+    let from_max_speed = exact.max_speed_decay_error(&rec, "max_speed").unwrap();
+    eprintln!("{preset}: {e:?}, decay-rate error from the max speed {from_max_speed:.4}");
+    (e, from_max_speed)
 }
 
 #[test]
 fn shifting_keeps_the_taylor_green_decay_rate() {
-    let ale = errors("delta-ale");
-    let consistent = errors("delta-plus-consistent");
-    let unshifted = errors("delta-sph");
+    let (ale, ale_v) = errors("delta-ale");
+    let (consistent, consistent_v) = errors("delta-plus-consistent");
+    let (unshifted, _) = errors("delta-sph");
     assert!((ale.t - 2.0).abs() < 1e-9);
     for e in [&ale, &consistent] {
         assert!(
@@ -49,6 +50,10 @@ fn shifting_keeps_the_taylor_green_decay_rate() {
             e.decay_rate_error
         );
         assert!(e.l1_velocity < 0.03, "L1 velocity {:.4}", e.l1_velocity);
+    }
+    // The largest speed decays at the same rate b (measured 2.3 % and 1.5 %).
+    for v in [ale_v, consistent_v] {
+        assert!(v < 0.04, "decay-rate error from the max speed {v:.4}");
     }
     assert!(
         unshifted.decay_rate_error > 2.0 * consistent.decay_rate_error,
