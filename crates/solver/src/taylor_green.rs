@@ -70,14 +70,7 @@ impl TaylorGreen {
     /// of the probe `max_speed` (the decay-rate figure quoted for PySPH, whose
     /// example records the largest speed); `None` without three positive rows.
     pub fn max_speed_decay_error(&self, rec: &Recorder, max_speed: &str) -> Option<f64> {
-        let v = rec.probe(max_speed)?;
-        let pts: Vec<(f64, f64)> = rec
-            .times()
-            .iter()
-            .zip(&v)
-            .filter(|(_, v)| **v > 0.0)
-            .map(|(t, v)| (*t, v.ln()))
-            .collect();
+        let pts = log_rows(rec, &rec.probe(max_speed)?);
         if pts.len() < 3 {
             return None;
         }
@@ -88,13 +81,7 @@ impl TaylorGreen {
     /// The figures of a recorded run; `ke` names the kinetic-energy probe.
     pub fn errors(&self, rec: &Recorder, ke: &str) -> Result<TaylorGreenErrors, String> {
         let e = rec.probe(ke).ok_or_else(|| format!("no probe `{ke}`"))?;
-        let t = rec.times();
-        let pts: Vec<(f64, f64)> = t
-            .iter()
-            .zip(&e)
-            .filter(|(_, e)| **e > 0.0)
-            .map(|(t, e)| (*t, e.ln()))
-            .collect();
+        let pts = log_rows(rec, &e);
         if pts.len() < 3 {
             return Err("fewer than three kinetic-energy rows".into());
         }
@@ -125,4 +112,14 @@ impl TaylorGreen {
             l1_pressure: ep / pmax,
         })
     }
+}
+
+/// (t, ln v) for the rows of a probe series `v` with v > 0.
+fn log_rows(rec: &Recorder, v: &[f64]) -> Vec<(f64, f64)> {
+    rec.times()
+        .iter()
+        .zip(v)
+        .filter(|(_, v)| **v > 0.0)
+        .map(|(t, v)| (*t, v.ln()))
+        .collect()
 }
