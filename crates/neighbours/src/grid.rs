@@ -160,7 +160,6 @@ pub struct CellList<D: Dim> {
     pub(crate) cell_of: Vec<u32>,
     /// Positions at the last build.
     x_ref: Vec<D::V>,
-    counts: Vec<u32>,
     builds: usize,
     /// Verlet list: the neighbours of particle i within radius + skin are entries
     /// `list_start[i]..list_start[i + 1]` of `list` (neighbour indices) or, when
@@ -177,7 +176,6 @@ pub struct CellList<D: Dim> {
     /// Periodic shift per code (code = Σ_a 3^a (s_a + 1), s_a ∈ {−1, 0, 1}).
     pub(crate) shifts: [D::V; 27],
     pub(crate) list_valid: bool,
-    pub(crate) list_count: Vec<u32>,
 }
 
 impl<D: Dim> CellList<D> {
@@ -192,7 +190,6 @@ impl<D: Dim> CellList<D> {
             order: Vec::new(),
             cell_of: Vec::new(),
             x_ref: Vec::new(),
-            counts: vec![0; cells],
             builds: 0,
             list_start: Vec::new(),
             list: Vec::new(),
@@ -202,7 +199,6 @@ impl<D: Dim> CellList<D> {
             allow_compact: true,
             shifts: [D::V::ZERO; 27],
             list_valid: false,
-            list_count: Vec::new(),
         }
     }
 
@@ -238,24 +234,24 @@ impl<D: Dim> CellList<D> {
             .zip(x.par_iter())
             .with_min_len(4096)
             .for_each(|(c, xi)| *c = g.index(g.coords(*xi, D::N)) as u32);
-        self.counts.iter_mut().for_each(|c| *c = 0);
+        // Counting sort in `start` alone: count per cell, inclusive prefix sums
+        // (start[c] = end of cell c), then place the particles from the last,
+        // decrementing, which leaves start[c] at the first entry of cell c and the
+        // particles of a cell in increasing index.
+        let cells = self.start.len() - 1;
+        self.start.iter_mut().for_each(|c| *c = 0);
         for &c in &self.cell_of {
-            self.counts[c as usize] += 1;
+            self.start[c as usize] += 1;
         }
-        let mut acc = 0u32;
-        for (k, c) in self.counts.iter().enumerate() {
-            self.start[k] = acc;
-            acc += c;
+        for k in 1..cells {
+            self.start[k] += self.start[k - 1];
         }
-        let cells = self.counts.len();
-        self.start[cells] = acc;
+        self.start[cells] = n as u32;
         self.order.resize(n, 0);
-        // Reuse `counts` as insertion cursors.
-        self.counts.copy_from_slice(&self.start[..cells]);
-        for (i, &c) in self.cell_of.iter().enumerate() {
-            let slot = &mut self.counts[c as usize];
+        for (i, &c) in self.cell_of.iter().enumerate().rev() {
+            let slot = &mut self.start[c as usize];
+            *slot -= 1;
             self.order[*slot as usize] = i as u32;
-            *slot += 1;
         }
         self.x_ref.clear();
         self.x_ref.extend_from_slice(x);

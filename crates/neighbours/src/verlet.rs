@@ -130,12 +130,15 @@ impl<D: Dim> CellList<D> {
                 self.shifts[code] = s;
             }
         }
-        let mut count = std::mem::take(&mut self.list_count);
-        count.resize(n, 0);
-        // Count the entries of each particle and the largest |j − i|.
+        // Count the entries of each particle into list_start[i + 1] (no separate
+        // count array) and find the largest |j − i|; a prefix sum then turns the
+        // counts into starts.
+        let mut start = std::mem::take(&mut self.list_start);
+        start.resize(n + 1, 0);
+        start[0] = 0;
         let max_offset = {
             let this = &*self;
-            count
+            start[1..]
                 .par_iter_mut()
                 .enumerate()
                 .with_min_len(256)
@@ -151,13 +154,11 @@ impl<D: Dim> CellList<D> {
                 .max()
                 .unwrap_or(0)
         };
-        self.list_start.resize(n + 1, 0);
-        let mut acc = 0u32;
-        for i in 0..n {
-            self.list_start[i] = acc;
-            acc += count[i];
+        for i in 1..=n {
+            start[i] += start[i - 1];
         }
-        self.list_start[n] = acc;
+        let acc = start[n];
+        self.list_start = start;
         let need = acc as usize;
         if periodic {
             size_for(&mut self.list_shift, need);
@@ -183,7 +184,6 @@ impl<D: Dim> CellList<D> {
         }
         self.compact = compact;
         self.list_shift = shift;
-        self.list_count = count;
         self.list_valid = true;
     }
 
