@@ -5,6 +5,7 @@
 pub mod dim;
 mod enum_term;
 pub mod eos;
+pub mod rates;
 pub mod rhs;
 pub mod state;
 pub mod system;
@@ -12,6 +13,7 @@ pub mod term;
 
 pub use dim::{Dim, Matrix, Vector, D2, D3};
 pub use eos::{Eos, EquationOfState, LinearEos, TaitEos};
+pub use rates::{RateArray, RateChunk, RATE_CHUNK};
 pub use rhs::{RateOut, RatePair, RhsPass};
 pub use state::{permute_in_place, retain_mask, Evolved, Kind, Rates, State};
 pub use system::{Parts, System};

@@ -1,7 +1,8 @@
 //! The interface between a time integrator and the particle system it advances.
 
 use crate::dim::Dim;
-use crate::state::{Evolved, Rates, State};
+use crate::rates::RateArray;
+use crate::state::{Evolved, State};
 use crate::term::EvalMode;
 
 /// Mutable access to the state together with read access to the latest rates.
@@ -10,10 +11,9 @@ pub struct Parts<'a, D: Dim> {
     pub state: &'a mut State<D>,
     /// Rates of the latest evaluation: Q + D after a combined one, Q after a
     /// split or standard-only one.
-    pub rates: &'a [Rates<D>],
-    /// The frozen D of the latest split evaluation (empty when the system has
-    /// made none).
-    pub frozen: &'a [Rates<D>],
+    pub rates: &'a RateArray<D>,
+    /// The frozen D of the step's split evaluation (`None` after a combined one).
+    pub frozen: Option<&'a RateArray<D>>,
     /// Which particles are advanced (fluid), which stay (walls).
     pub advance: &'a [bool],
     /// Which scalar fields are integrated.

@@ -14,14 +14,14 @@
 //! "Smoothed particle hydrodynamics", Rep. Prog. Phys. 68 (2005) 1703–1759, §11.
 
 use crate::update::apply;
-use sph_core::{Dim, EvalMode, Rates, State, System};
+use sph_core::{Dim, EvalMode, RateArray, State, System};
 
 /// One kick-drift-kick step.
 pub fn step<D: Dim, S: System<D>>(
     sys: &mut S,
     dt: f64,
     w0: &mut State<D>,
-    prev: &mut Vec<Rates<D>>,
+    prev: &mut RateArray<D>,
 ) {
     let t = sys.time();
     if !sys.rates_valid() {
@@ -30,11 +30,10 @@ pub fn step<D: Dim, S: System<D>>(
     {
         let parts = sys.parts();
         w0.snapshot_from(parts.state, parts.evolved);
-        prev.clear();
-        prev.extend_from_slice(parts.rates);
-        let pr: &[Rates<D>] = prev;
+        prev.copy_from(parts.rates);
+        let pr: &RateArray<D> = prev;
         apply(parts, w0, dt, true, |i| {
-            let mut r = pr[i];
+            let mut r = pr.get(i);
             r.dx += r.du * (0.5 * dt);
             r
         });
@@ -45,9 +44,9 @@ pub fn step<D: Dim, S: System<D>>(
     {
         let parts = sys.parts();
         let rates = parts.rates;
-        let pr: &[Rates<D>] = prev;
+        let pr: &RateArray<D> = prev;
         apply(parts, w0, dt, false, |i| {
-            let mut r = pr[i].add_scaled(&rates[i], 1.0);
+            let mut r = pr.get(i).add_scaled(&rates.get(i), 1.0);
             r.du *= 0.5;
             r.drho *= 0.5;
             r.dp *= 0.5;

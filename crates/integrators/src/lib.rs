@@ -9,7 +9,7 @@ pub mod predictor_corrector;
 pub mod rk4_frozen;
 mod update;
 
-use sph_core::{Dim, Rates, State, System};
+use sph_core::{Dim, RateArray, State, System};
 
 /// Integrator names for scheme files.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -58,7 +58,7 @@ pub struct Integrator<D: Dim> {
     pub kind: IntegratorKind,
     w0: State<D>,
     /// The previous rates (kick-drift-kick).
-    k: Vec<Rates<D>>,
+    k: RateArray<D>,
     /// The final combination built through the stages (RK4).
     acc: State<D>,
 }
@@ -69,7 +69,7 @@ impl<D: Dim> Integrator<D> {
         Integrator {
             kind,
             w0: State::default(),
-            k: Vec::new(),
+            k: RateArray::default(),
             acc: State::default(),
         }
     }

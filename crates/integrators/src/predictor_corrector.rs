@@ -19,7 +19,7 @@ pub fn step<D: Dim, S: System<D>>(sys: &mut S, dt: f64, w0: &mut State<D>) {
         let parts = sys.parts();
         w0.snapshot_from(parts.state, parts.evolved);
         let rates = parts.rates;
-        apply(parts, w0, 0.5 * dt, true, |i| rates[i]);
+        apply(parts, w0, 0.5 * dt, true, |i| rates.get(i));
     }
     sys.state_changed();
     sys.set_time(t + 0.5 * dt);
@@ -27,7 +27,7 @@ pub fn step<D: Dim, S: System<D>>(sys: &mut S, dt: f64, w0: &mut State<D>) {
     {
         let parts = sys.parts();
         let rates = parts.rates;
-        apply(parts, w0, dt, true, |i| rates[i]);
+        apply(parts, w0, dt, true, |i| rates.get(i));
     }
     sys.state_changed();
     sys.set_time(t + dt);

@@ -16,7 +16,7 @@
 //! weakly-compressible SPH schemes", Comput. Phys. Commun. 183 (2012) 2570–2580.
 
 use crate::update::{accumulate, apply};
-use sph_core::{Dim, EvalMode, State, System};
+use sph_core::{Dim, EvalMode, Parts, RateArray, State, System};
 
 /// One RK4 step with frozen diffusion. `w0` receives w⁽⁰⁾; `acc` builds w⁽⁴⁾
 /// stage by stage, w⁽⁰⁾ + [Q(w⁽⁰⁾) + 2Q(w⁽¹⁾) + 2Q(w⁽²⁾)] Δt/6 + D(w⁽⁰⁾) Δt, so
@@ -29,9 +29,13 @@ pub fn step<D: Dim, S: System<D>>(sys: &mut S, dt: f64, w0: &mut State<D>, acc: 
         let (ev, adv) = (parts.evolved, parts.advance);
         w0.snapshot_from(parts.state, ev);
         acc.snapshot_from(parts.state, ev);
-        let (q, d) = (parts.rates, parts.frozen);
-        accumulate(acc, adv, ev, dt, |i| d[i].add_scaled(&q[i], 1.0 / 6.0));
-        apply(parts, w0, 0.5 * dt, true, |i| q[i].add_scaled(&d[i], 1.0));
+        let (q, d) = (parts.rates, frozen(&parts));
+        accumulate(acc, adv, ev, dt, |i| {
+            d.get(i).add_scaled(&q.get(i), 1.0 / 6.0)
+        });
+        apply(parts, w0, 0.5 * dt, true, |i| {
+            q.get(i).add_scaled(&d.get(i), 1.0)
+        });
     }
     // Stages 2 and 3 (weights 2), stage 4 (weight 1) with its final combination.
     for (stage, (t_eval, h_next)) in [(0.5, 0.5), (0.5, 1.0), (1.0, 1.0)].into_iter().enumerate() {
@@ -39,16 +43,23 @@ pub fn step<D: Dim, S: System<D>>(sys: &mut S, dt: f64, w0: &mut State<D>, acc: 
         sys.set_time(t + t_eval * dt);
         sys.evaluate(EvalMode::StandardOnly);
         let parts = sys.parts();
-        let (q, d) = (parts.rates, parts.frozen);
+        let (q, d) = (parts.rates, frozen(&parts));
         if stage == 2 {
-            apply(parts, acc, dt / 6.0, true, |i| q[i]);
+            apply(parts, acc, dt / 6.0, true, |i| q.get(i));
         } else {
-            accumulate(acc, parts.advance, parts.evolved, dt / 3.0, |i| q[i]);
+            accumulate(acc, parts.advance, parts.evolved, dt / 3.0, |i| q.get(i));
             apply(parts, w0, h_next * dt, true, |i| {
-                q[i].add_scaled(&d[i], 1.0)
+                q.get(i).add_scaled(&d.get(i), 1.0)
             });
         }
     }
     sys.state_changed();
     sys.set_time(t + dt);
+}
+
+/// The frozen D of the step: every stage follows the split evaluation of its first.
+fn frozen<'a, D: Dim>(parts: &Parts<'a, D>) -> &'a RateArray<D> {
+    parts
+        .frozen
+        .expect("RK4 with frozen diffusion: the step's split evaluation holds D")
 }

@@ -5,13 +5,13 @@
 //! x = x0 cos ωt, u = −x0 ω sin ωt, ρ = ρ0 exp(−(x − x0)).
 
 use glam::DVec2;
-use sph_core::{Dim, EvalMode, Evolved, Parts, Rates, State, System, D2};
+use sph_core::{Dim, EvalMode, Evolved, Parts, RateArray, Rates, State, System, D2};
 use sph_integrators::{Integrator, IntegratorKind};
 
 struct Oscillators {
     state: State<D2>,
-    rates: Vec<Rates<D2>>,
-    frozen: Vec<Rates<D2>>,
+    rates: RateArray<D2>,
+    frozen: RateArray<D2>,
     advance: Vec<bool>,
     valid: bool,
     t: f64,
@@ -38,9 +38,12 @@ impl System<D2> for Oscillators {
                 ..Rates::ZERO
             };
             match mode {
-                EvalMode::Combined => self.rates[i] = q.add_scaled(&d, 1.0),
-                EvalMode::Split => (self.rates[i], self.frozen[i]) = (q, d),
-                EvalMode::StandardOnly => self.rates[i] = q,
+                EvalMode::Combined => self.rates.set(i, q.add_scaled(&d, 1.0)),
+                EvalMode::Split => {
+                    self.rates.set(i, q);
+                    self.frozen.set(i, d);
+                }
+                EvalMode::StandardOnly => self.rates.set(i, q),
             }
         }
         self.valid = true;
@@ -52,7 +55,7 @@ impl System<D2> for Oscillators {
         Parts {
             state: &mut self.state,
             rates: &self.rates,
-            frozen: &self.frozen,
+            frozen: Some(&self.frozen),
             advance: &self.advance,
             evolved: Evolved {
                 rho: true,
@@ -92,10 +95,15 @@ fn run(kind: IntegratorKind, steps: usize, kappa: f64) -> (Vec<f64>, f64) {
     }
     let n = s.len();
     let x0: Vec<f64> = s.x.iter().map(|x| x.x).collect();
+    let sized = || {
+        let mut a = RateArray::new(Evolved::default());
+        a.resize(n);
+        a
+    };
     let mut sys = Oscillators {
         state: s,
-        rates: vec![Rates::default(); n],
-        frozen: vec![Rates::default(); n],
+        rates: sized(),
+        frozen: sized(),
         advance: vec![true; n],
         valid: false,
         t: 0.0,

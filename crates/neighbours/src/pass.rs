@@ -22,31 +22,33 @@ impl<D: Dim> CellList<D> {
         self.run_range(kernel, f, pass, 0, out);
     }
 
-    /// [`CellList::run_pass`] into two arrays: `put(output, &mut a[i], &mut b[i])`
-    /// for every active particle (a pass whose output has two parts that are
-    /// stored apart, such as the split right-hand side's Q and D).
-    pub fn run_pass_zip<K: Kernel, P: PairPass<D>, A: Send, B: Send>(
+    /// [`CellList::run_pass`] into chunked storage: `chunks` yields one sink per
+    /// run of `size` consecutive particles (chunk c holds particles `c * size ..`),
+    /// and `put(sink, k, output)` stores the output of the chunk's particle k, for
+    /// every active particle (outputs stored apart or only in part, such as the
+    /// rates' arrays).
+    pub fn run_pass_chunks<K: Kernel, P: PairPass<D>, S: Send>(
         &self,
         kernel: &K,
         f: &Fields<'_, D>,
         pass: &P,
-        a: &mut [A],
-        b: &mut [B],
-        put: impl Fn(P::Out, &mut A, &mut B) + Sync,
+        size: usize,
+        chunks: impl IndexedParallelIterator<Item = S>,
+        put: impl Fn(&mut S, usize, P::Out) + Sync,
     ) where
         P::Out: Default,
     {
-        a.par_iter_mut()
-            .zip(b.par_iter_mut())
-            .enumerate()
-            .with_min_len(MIN_LEN)
-            .for_each(|(i, (x, y))| {
+        let n = f.x.len();
+        chunks.enumerate().for_each(|(c, mut sink)| {
+            let lo = c * size;
+            for i in lo..(lo + size).min(n) {
                 if pass.active(f, i) {
                     let mut o = P::Out::default();
                     self.gather(kernel, f, pass, i, &mut o);
-                    put(o, x, y);
+                    put(&mut sink, i - lo, o);
                 }
-            });
+            }
+        });
     }
 
     /// Particles `start..start + out.len()` in parallel, into `out`.

@@ -4,8 +4,8 @@ use crate::setup::ParticleSet;
 use rayon::prelude::*;
 use sph_core::{
     permute_in_place, retain_mask, Aux, Derived, Dim, Eos, EquationOfState, EvalMode, Evolved,
-    Fields, Kind, Needs, Parts, RatePair, Rates, RhsPass, ShapeVisitor, Shaped, State, System,
-    Term, Vector,
+    Fields, Kind, Needs, Parts, RateArray, RatePair, Rates, RhsPass, ShapeVisitor, Shaped, State,
+    System, Term, Vector, RATE_CHUNK,
 };
 use sph_diffusion::{DensityFilter, Mls, Shepard};
 use sph_kernels::Kernel;
@@ -91,9 +91,9 @@ pub struct Simulation<D: Dim, K: Kernel, T: Term<D>> {
     u_visc: Vec<D::V>,
     derived: Derived,
     /// Q + D after a combined evaluation, Q after a split or standard-only one.
-    rates: Vec<Rates<D>>,
+    rates: RateArray<D>,
     /// The frozen D of the latest split evaluation (allocated at the first).
-    frozen: Vec<Rates<D>>,
+    frozen: RateArray<D>,
     /// Whether `frozen` belongs to the current step (no combined evaluation since).
     frozen_current: bool,
     rates_valid: bool,
@@ -184,8 +184,12 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
             evaluations: 0,
             timers: Timers::default(),
             advance,
-            rates: vec![Rates::ZERO; n],
-            frozen: Vec::new(),
+            rates: {
+                let mut r = RateArray::new(evolved);
+                r.resize(n);
+                r
+            },
+            frozen: RateArray::new(evolved),
             frozen_current: false,
             rates_valid: false,
             wall_out: if config.wall.is_some() {
@@ -262,7 +266,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
     pub fn rates(&self) -> Vec<RatePair<D>> {
         (0..self.len())
             .map(|i| RatePair {
-                q: self.rates[i],
+                q: self.rates.get(i),
                 d: self.frozen_rate(i),
             })
             .collect()
@@ -271,7 +275,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
     /// The frozen D of particle `i` in the current step, or zero.
     fn frozen_rate(&self, i: usize) -> Rates<D> {
         if self.frozen_current {
-            self.frozen[i]
+            self.frozen.get(i)
         } else {
             Rates::ZERO
         }
@@ -303,10 +307,8 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         permute_in_place(&mut self.kind, order, done);
         permute_in_place(&mut self.id, order, done);
         permute_in_place(&mut self.advance, order, done);
-        permute_in_place(&mut self.rates, order, done);
-        if !self.frozen.is_empty() {
-            permute_in_place(&mut self.frozen, order, done);
-        }
+        self.rates.permute(order, done);
+        self.frozen.permute(order, done);
         self.cells.reordered(&self.state.x);
         self.build_list();
         self.timers.neighbours += t0.elapsed();
@@ -330,8 +332,8 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         retain_mask(&mut self.id, &keep);
         retain_mask(&mut self.advance, &keep);
         retain_mask(&mut self.u_visc, &keep);
-        retain_mask(&mut self.rates, &keep);
-        retain_mask(&mut self.frozen, &keep);
+        self.rates.retain(&keep);
+        self.frozen.retain(&keep);
         self.aux.retain(&keep);
         self.rebuild();
         self.state_changed();
@@ -500,7 +502,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         let t0 = Instant::now();
         let n = self.len();
         if mode == EvalMode::Split {
-            self.frozen.resize(n, Rates::ZERO);
+            self.frozen.resize(n);
         }
         let mut rates = std::mem::take(&mut self.rates);
         let mut frozen = std::mem::take(&mut self.frozen);
@@ -534,7 +536,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
             .into_par_iter()
             .with_min_len(4096)
             .filter(|&i| self.kind[i] == Kind::Fluid)
-            .map(|i| (self.rates[i].du + self.frozen_rate(i).du).norm2())
+            .map(|i| (self.rates.get(i).du + self.frozen_rate(i).du).norm2())
             .reduce(|| 0.0, f64::max)
             .sqrt()
     }
@@ -582,11 +584,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> System<D> for Simulation<D, K, T> {
         Parts {
             state: &mut self.state,
             rates: &self.rates,
-            frozen: if self.frozen_current {
-                &self.frozen
-            } else {
-                &[]
-            },
+            frozen: self.frozen_current.then_some(&self.frozen),
             advance: &self.advance,
             evolved: self.evolved,
         }
@@ -634,8 +632,8 @@ struct RhsVisitor<'a, D: Dim, K: Kernel> {
     kernel: &'a K,
     f: Fields<'a, D>,
     mode: EvalMode,
-    rates: &'a mut [Rates<D>],
-    frozen: &'a mut [Rates<D>],
+    rates: &'a mut RateArray<D>,
+    frozen: &'a mut RateArray<D>,
 }
 
 impl<D: Dim, K: Kernel> ShapeVisitor<D> for RhsVisitor<'_, D, K> {
@@ -643,11 +641,25 @@ impl<D: Dim, K: Kernel> ShapeVisitor<D> for RhsVisitor<'_, D, K> {
     fn visit<T: Term<D>>(self, t: &T) {
         let (c, k, f, r) = (self.cells, self.kernel, &self.f, self.rates);
         match self.mode {
-            EvalMode::Combined => c.run_pass(k, f, &RhsPass::<D, T, 0, Rates<D>>::new(t), r),
-            EvalMode::StandardOnly => c.run_pass(k, f, &RhsPass::<D, T, 2, Rates<D>>::new(t), r),
+            EvalMode::Combined => {
+                let pass = RhsPass::<D, T, 0, Rates<D>>::new(t);
+                c.run_pass_chunks(k, f, &pass, RATE_CHUNK, r.par_chunks_mut(), |q, i, o| {
+                    q.set(i, o)
+                });
+            }
+            EvalMode::StandardOnly => {
+                let pass = RhsPass::<D, T, 2, Rates<D>>::new(t);
+                c.run_pass_chunks(k, f, &pass, RATE_CHUNK, r.par_chunks_mut(), |q, i, o| {
+                    q.set(i, o)
+                });
+            }
             EvalMode::Split => {
                 let pass = RhsPass::<D, T, 1, RatePair<D>>::new(t);
-                c.run_pass_zip(k, f, &pass, r, self.frozen, |o, q, d| (*q, *d) = (o.q, o.d));
+                let chunks = r.par_chunks_mut().zip(self.frozen.par_chunks_mut());
+                c.run_pass_chunks(k, f, &pass, RATE_CHUNK, chunks, |(q, d), i, o| {
+                    q.set(i, o.q);
+                    d.set(i, o.d);
+                });
             }
         }
     }
