@@ -57,17 +57,7 @@ impl<D: Dim> RateChunk<'_, D> {
     /// Stores the rates of the chunk's particle `k`.
     #[inline(always)]
     pub fn set(&mut self, k: usize, r: Rates<D>) {
-        self.core[k] = Core {
-            dx: r.dx,
-            du: r.du,
-            drho: r.drho,
-        };
-        if self.stored.p {
-            self.dp[k] = r.dp;
-        }
-        if self.stored.m {
-            self.dm[k] = r.dm;
-        }
+        put(self.core, self.dp, self.dm, self.stored, k, r);
     }
 
     /// Number of particles in the chunk.
@@ -78,6 +68,29 @@ impl<D: Dim> RateChunk<'_, D> {
     /// True for an empty chunk.
     pub fn is_empty(&self) -> bool {
         self.core.is_empty()
+    }
+}
+
+/// Writes `r` into entry `k` of the arrays (dp, dm only where stored).
+#[inline(always)]
+fn put<D: Dim>(
+    core: &mut [Core<D>],
+    dp: &mut [f64],
+    dm: &mut [f64],
+    stored: Evolved,
+    k: usize,
+    r: Rates<D>,
+) {
+    core[k] = Core {
+        dx: r.dx,
+        du: r.du,
+        drho: r.drho,
+    };
+    if stored.p {
+        dp[k] = r.dp;
+    }
+    if stored.m {
+        dm[k] = r.dm;
     }
 }
 
@@ -138,17 +151,14 @@ impl<D: Dim> RateArray<D> {
 
     /// Stores the rates of particle `i` (the fields that are not stored are dropped).
     pub fn set(&mut self, i: usize, r: Rates<D>) {
-        self.core[i] = Core {
-            dx: r.dx,
-            du: r.du,
-            drho: r.drho,
-        };
-        if self.stored.p {
-            self.dp[i] = r.dp;
-        }
-        if self.stored.m {
-            self.dm[i] = r.dm;
-        }
+        put(
+            &mut self.core,
+            &mut self.dp,
+            &mut self.dm,
+            self.stored,
+            i,
+            r,
+        );
     }
 
     /// Makes `self` a copy of `o` (its length and stored fields); allocates only
