@@ -82,6 +82,17 @@ macro_rules! pairwise_diffusion_term {
             fn needs(&self) -> sph_core::Needs {
                 <$t as $crate::PairwiseDiffusion<D>>::needs(self)
             }
+            // A pressure diffusion makes p evolve (its rate is stored and integrated
+            // even without the EDAC pressure equation beside it).
+            fn evolves(&self) -> sph_core::Evolved {
+                sph_core::Evolved {
+                    p: matches!(
+                        <$t as $crate::PairwiseDiffusion<D>>::TARGET,
+                        $crate::Target::Pressure
+                    ),
+                    ..Default::default()
+                }
+            }
             #[inline(always)]
             fn pair(
                 &self,
