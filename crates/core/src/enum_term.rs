@@ -53,6 +53,15 @@ macro_rules! enum_term {
                 match self { $($name::$var(t) => $crate::Term::<D>::pair_mode(t, mode, f, g, q, d)),+ }
             }
             #[inline(always)]
+            fn pair_both(&self, f: &$crate::Fields<'_, D>, g: &$crate::PairGeom<D>, gs: &$crate::PairGeom<D>, acc_i: &mut $crate::Rates<D>, acc_j: &mut $crate::Rates<D>) {
+                match self { $($name::$var(t) => $crate::Term::<D>::pair_both(t, f, g, gs, acc_i, acc_j)),+ }
+            }
+            #[inline(always)]
+            #[allow(clippy::too_many_arguments)]
+            fn pair_mode_both(&self, mode: $crate::EvalMode, f: &$crate::Fields<'_, D>, g: &$crate::PairGeom<D>, gs: &$crate::PairGeom<D>, qi: &mut $crate::Rates<D>, di: &mut $crate::Rates<D>, qj: &mut $crate::Rates<D>, dj: &mut $crate::Rates<D>) {
+                match self { $($name::$var(t) => $crate::Term::<D>::pair_mode_both(t, mode, f, g, gs, qi, di, qj, dj)),+ }
+            }
+            #[inline(always)]
             fn particle_mode(&self, mode: $crate::EvalMode, f: &$crate::Fields<'_, D>, i: usize, q: &mut $crate::Rates<D>, d: &mut $crate::Rates<D>) {
                 match self { $($name::$var(t) => $crate::Term::<D>::particle_mode(t, mode, f, i, q, d)),+ }
             }

@@ -60,6 +60,19 @@ impl<D: Dim> RateChunk<'_, D> {
         put(self.core, self.dp, self.dm, self.stored, k, r);
     }
 
+    /// The rates of the chunk's particle `k` (zero in the fields that are not stored).
+    #[inline(always)]
+    pub fn get(&self, k: usize) -> Rates<D> {
+        let c = self.core[k];
+        Rates {
+            dx: c.dx,
+            du: c.du,
+            drho: c.drho,
+            dp: if self.stored.p { self.dp[k] } else { 0.0 },
+            dm: if self.stored.m { self.dm[k] } else { 0.0 },
+        }
+    }
+
     /// Number of particles in the chunk.
     pub fn len(&self) -> usize {
         self.core.len()
@@ -215,6 +228,86 @@ impl<D: Dim> RateArray<D> {
             } else {
                 v.truncate(scalar_len(n, false));
             }
+        }
+    }
+}
+
+/// Shared, unsynchronised write access to a [`RateArray`], for the pair pass that
+/// visits each pair once and adds to both of its particles
+/// ([`RateArray::shared`]). The pass partitions the particles so that no two
+/// threads touch one entry at the same time; that partition is the caller's
+/// obligation, hence `unsafe` adds.
+pub struct SharedRates<'a, D: Dim> {
+    core: *mut Core<D>,
+    dp: *mut f64,
+    dm: *mut f64,
+    len: usize,
+    stored: Evolved,
+    _borrow: std::marker::PhantomData<&'a mut RateArray<D>>,
+}
+
+// SAFETY: the pointers come from a `&mut RateArray` held for 'a; concurrent
+// access is governed by the contract of `SharedRates::add`.
+unsafe impl<D: Dim> Send for SharedRates<'_, D> {}
+unsafe impl<D: Dim> Sync for SharedRates<'_, D> {}
+
+impl<D: Dim> SharedRates<'_, D> {
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// True when it holds no particle.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Adds `r` to the rates of particle `i` (the fields that are not stored are
+    /// dropped).
+    ///
+    /// # Safety
+    /// No other thread may read or write entry `i` during the call.
+    #[inline(always)]
+    pub unsafe fn add(&self, i: usize, r: &Rates<D>) {
+        assert!(i < self.len, "rates index {i} out of range {}", self.len);
+        // SAFETY: in range (checked above); exclusive by the caller's contract.
+        unsafe {
+            let c = &mut *self.core.add(i);
+            c.dx += r.dx;
+            c.du += r.du;
+            c.drho += r.drho;
+            if self.stored.p {
+                *self.dp.add(i) += r.dp;
+            }
+            if self.stored.m {
+                *self.dm.add(i) += r.dm;
+            }
+        }
+    }
+}
+
+impl<D: Dim> RateArray<D> {
+    /// Sets the rates of every particle for which `zero(i)` holds to zero.
+    pub fn zero_where(&mut self, zero: impl Fn(usize) -> bool + Sync) {
+        self.par_chunks_mut().enumerate().for_each(|(c, mut ch)| {
+            for k in 0..ch.len() {
+                if zero(c * RATE_CHUNK + k) {
+                    ch.set(k, Rates::ZERO);
+                }
+            }
+        });
+    }
+
+    /// Shared write access for a pass that adds to arbitrary particles (see
+    /// [`SharedRates`]).
+    pub fn shared(&mut self) -> SharedRates<'_, D> {
+        SharedRates {
+            core: self.core.as_mut_ptr(),
+            dp: self.dp.as_mut_ptr(),
+            dm: self.dm.as_mut_ptr(),
+            len: self.core.len(),
+            stored: self.stored,
+            _borrow: std::marker::PhantomData,
         }
     }
 }

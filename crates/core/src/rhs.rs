@@ -82,13 +82,25 @@ impl<'t, D: Dim, T: Term<D>, const MODE: u8, O: RateOut<D>> PairPass<D>
     }
     #[inline(always)]
     fn finish(&self, f: &Fields<'_, D>, i: usize, mut acc: RatePair<D>, out: &mut O) {
-        self.terms
-            .particle_mode(Self::MODE_VALUE, f, i, &mut acc.q, &mut acc.d);
-        // Advection velocity: dx/dt = u + δu (+ any correction the terms added).
-        acc.q.dx += f.u[i];
-        if let Some(du) = f.aux.delta_u.get(i) {
-            acc.q.dx += *du;
-        }
+        finish_particle(self.terms, Self::MODE_VALUE, f, i, &mut acc);
         O::put(acc, out);
+    }
+}
+
+/// Completes the rates of fluid particle i once all its pairs are summed: the
+/// terms' per-particle parts and the advection velocity dx/dt = u + δu (+ any
+/// correction the terms added).
+#[inline(always)]
+pub fn finish_particle<D: Dim, T: Term<D>>(
+    terms: &T,
+    mode: EvalMode,
+    f: &Fields<'_, D>,
+    i: usize,
+    acc: &mut RatePair<D>,
+) {
+    terms.particle_mode(mode, f, i, &mut acc.q, &mut acc.d);
+    acc.q.dx += f.u[i];
+    if let Some(du) = f.aux.delta_u.get(i) {
+        acc.q.dx += *du;
     }
 }

@@ -38,6 +38,20 @@ pub struct PairGeom<D: Dim> {
     pub grad_w: D::V,
 }
 
+impl<D: Dim> PairGeom<D> {
+    /// The same pair seen from j: i and j exchanged, r_ji = −r_ij, ∇_jW_ji = −∇_iW_ij.
+    #[inline(always)]
+    pub fn swapped(&self) -> Self {
+        PairGeom {
+            i: self.j,
+            j: self.i,
+            r_ij: -self.r_ij,
+            grad_w: -self.grad_w,
+            ..*self
+        }
+    }
+}
+
 /// Per-particle fields produced by pre-passes. A vector is empty unless some
 /// active term asked for it through [`Needs`].
 #[derive(Clone, Debug, Default)]
@@ -347,6 +361,24 @@ pub trait Term<D: Dim>: Send + Sync {
     /// Contribution of neighbour j to the rates of particle i.
     #[inline(always)]
     fn pair(&self, _f: &Fields<'_, D>, _g: &PairGeom<D>, _acc: &mut Rates<D>) {}
+    /// Contributions of one pair to both of its particles, for the pass that
+    /// visits each pair once (Newton's third law): `acc_i` receives what
+    /// [`Term::pair`] gives for `g`, `acc_j` what it gives for `gs`, the pair seen
+    /// from j ([`PairGeom::swapped`]). The default calls [`Term::pair`] twice; a
+    /// term overrides it to share the work of the two sides. Both particles are
+    /// fluid.
+    #[inline(always)]
+    fn pair_both(
+        &self,
+        f: &Fields<'_, D>,
+        g: &PairGeom<D>,
+        gs: &PairGeom<D>,
+        acc_i: &mut Rates<D>,
+        acc_j: &mut Rates<D>,
+    ) {
+        self.pair(f, g, acc_i);
+        self.pair(f, gs, acc_j);
+    }
     /// Per-particle part, after all pairs of particle i.
     #[inline(always)]
     fn particle(&self, _f: &Fields<'_, D>, _i: usize, _acc: &mut Rates<D>) {}
@@ -379,6 +411,30 @@ pub trait Term<D: Dim>: Send + Sync {
         }
     }
 
+    /// Routes [`Term::pair_both`] like [`Term::pair_mode`]: `(qi, di)` are
+    /// particle i's accumulators, `(qj, dj)` particle j's. A term set that
+    /// overrides `pair_mode` (tuples, options, enums of terms) overrides this
+    /// too, delegating to its members.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn pair_mode_both(
+        &self,
+        mode: EvalMode,
+        f: &Fields<'_, D>,
+        g: &PairGeom<D>,
+        gs: &PairGeom<D>,
+        qi: &mut Rates<D>,
+        di: &mut Rates<D>,
+        qj: &mut Rates<D>,
+        dj: &mut Rates<D>,
+    ) {
+        match (mode, self.class()) {
+            (EvalMode::Combined, _) | (_, TermClass::Standard) => self.pair_both(f, g, gs, qi, qj),
+            (EvalMode::Split, TermClass::Diffusive) => self.pair_both(f, g, gs, di, dj),
+            (EvalMode::StandardOnly, TermClass::Diffusive) => {}
+        }
+    }
+
     /// Routes the per-particle part like [`Term::pair_mode`].
     #[inline(always)]
     fn particle_mode(
@@ -396,145 +452,6 @@ pub trait Term<D: Dim>: Send + Sync {
         }
     }
 }
-
-impl<D: Dim, T: Term<D>> Term<D> for Option<T> {
-    fn class(&self) -> TermClass {
-        self.as_ref().map_or(TermClass::Standard, |t| t.class())
-    }
-    fn needs(&self) -> Needs {
-        self.as_ref().map_or(Needs::NONE, |t| t.needs())
-    }
-    fn needs_standard(&self) -> Needs {
-        self.as_ref().map_or(Needs::NONE, |t| t.needs_standard())
-    }
-    fn evolves(&self) -> Evolved {
-        self.as_ref().map_or(Evolved::default(), |t| t.evolves())
-    }
-    #[inline(always)]
-    fn pair(&self, f: &Fields<'_, D>, g: &PairGeom<D>, acc: &mut Rates<D>) {
-        if let Some(t) = self {
-            t.pair(f, g, acc)
-        }
-    }
-    #[inline(always)]
-    fn particle(&self, f: &Fields<'_, D>, i: usize, acc: &mut Rates<D>) {
-        if let Some(t) = self {
-            t.particle(f, i, acc)
-        }
-    }
-    fn dt_bound(&self) -> Option<f64> {
-        self.as_ref().and_then(|t| t.dt_bound())
-    }
-    fn flow_dt_bound(&self, f: &Fields<'_, D>) -> Option<f64> {
-        self.as_ref().and_then(|t| t.flow_dt_bound(f))
-    }
-    fn info(&self) -> Vec<TermInfo> {
-        self.as_ref().map_or(Vec::new(), |t| t.info())
-    }
-    #[inline(always)]
-    fn pair_mode(
-        &self,
-        mode: EvalMode,
-        f: &Fields<'_, D>,
-        g: &PairGeom<D>,
-        q: &mut Rates<D>,
-        d: &mut Rates<D>,
-    ) {
-        if let Some(t) = self {
-            t.pair_mode(mode, f, g, q, d)
-        }
-    }
-    #[inline(always)]
-    fn particle_mode(
-        &self,
-        mode: EvalMode,
-        f: &Fields<'_, D>,
-        i: usize,
-        q: &mut Rates<D>,
-        d: &mut Rates<D>,
-    ) {
-        if let Some(t) = self {
-            t.particle_mode(mode, f, i, q, d)
-        }
-    }
-}
-
-fn or_evolved(a: Evolved, b: Evolved) -> Evolved {
-    Evolved {
-        rho: a.rho || b.rho,
-        p: a.p || b.p,
-        m: a.m || b.m,
-    }
-}
-
-fn min_bound(a: Option<f64>, b: Option<f64>) -> Option<f64> {
-    match (a, b) {
-        (Some(x), Some(y)) => Some(x.min(y)),
-        (x, None) => x,
-        (None, y) => y,
-    }
-}
-
-macro_rules! tuple_term {
-    ($($name:ident $idx:tt),+) => {
-        impl<D: Dim, $($name: Term<D>),+> Shaped<D> for ($($name,)+) {}
-        impl<D: Dim, $($name: Term<D>),+> Term<D> for ($($name,)+) {
-            fn needs(&self) -> Needs {
-                Needs::NONE$(.union(self.$idx.needs()))+
-            }
-            fn needs_standard(&self) -> Needs {
-                Needs::NONE$(.union(self.$idx.needs_standard()))+
-            }
-            fn evolves(&self) -> Evolved {
-                let mut e = Evolved::default();
-                $(e = or_evolved(e, self.$idx.evolves());)+
-                e
-            }
-            #[inline(always)]
-            fn pair(&self, f: &Fields<'_, D>, g: &PairGeom<D>, acc: &mut Rates<D>) {
-                $(self.$idx.pair(f, g, acc);)+
-            }
-            #[inline(always)]
-            fn particle(&self, f: &Fields<'_, D>, i: usize, acc: &mut Rates<D>) {
-                $(self.$idx.particle(f, i, acc);)+
-            }
-            fn dt_bound(&self) -> Option<f64> {
-                let mut b = None;
-                $(b = min_bound(b, self.$idx.dt_bound());)+
-                b
-            }
-            fn flow_dt_bound(&self, f: &Fields<'_, D>) -> Option<f64> {
-                let mut b = None;
-                $(b = min_bound(b, self.$idx.flow_dt_bound(f));)+
-                b
-            }
-            fn info(&self) -> Vec<TermInfo> {
-                let mut v = Vec::new();
-                $(v.extend(self.$idx.info());)+
-                v
-            }
-            #[inline(always)]
-            fn pair_mode(&self, mode: EvalMode, f: &Fields<'_, D>, g: &PairGeom<D>, q: &mut Rates<D>, d: &mut Rates<D>) {
-                $(self.$idx.pair_mode(mode, f, g, q, d);)+
-            }
-            #[inline(always)]
-            fn particle_mode(&self, mode: EvalMode, f: &Fields<'_, D>, i: usize, q: &mut Rates<D>, d: &mut Rates<D>) {
-                $(self.$idx.particle_mode(mode, f, i, q, d);)+
-            }
-        }
-    };
-}
-
-tuple_term!(A 0);
-tuple_term!(A 0, B 1);
-tuple_term!(A 0, B 1, C 2);
-tuple_term!(A 0, B 1, C 2, E 3);
-tuple_term!(A 0, B 1, C 2, E 3, F 4);
-tuple_term!(A 0, B 1, C 2, E 3, F 4, G 5);
-tuple_term!(A 0, B 1, C 2, E 3, F 4, G 5, H 6);
-tuple_term!(A 0, B 1, C 2, E 3, F 4, G 5, H 6, I 7);
-tuple_term!(A 0, B 1, C 2, E 3, F 4, G 5, H 6, I 7, J 8);
-tuple_term!(A 0, B 1, C 2, E 3, F 4, G 5, H 6, I 7, J 8, K 9);
 
 /// Receives a term set as the concrete type of its active terms (see [`Shaped`]).
 pub trait ShapeVisitor<D: Dim> {

@@ -64,10 +64,27 @@ pub fn pair_rate<D: Dim, M: PairwiseDiffusion<D>>(
     if !m.with_walls() && !f.is_fluid(g.j) {
         return 0.0;
     }
-    let h = m.h();
+    2.0 * m.coefficient(f, g) * m.psi(f, g) * laplacian_factor(m, g) * f.vol(g.j)
+}
+
+/// (r_ji · ∇_iW_ij) / (|r_ji|² + η²), the same from both sides of the pair.
+#[inline(always)]
+fn laplacian_factor<D: Dim, M: PairwiseDiffusion<D>>(m: &M, g: &PairGeom<D>) -> f64 {
     // r_ji · ∇_iW_ij = −r_ij · ∇_iW_ij.
-    let s = -g.r_ij.dot(g.grad_w) / (g.r2 + sph_core::term::eta2(h));
-    2.0 * m.coefficient(f, g) * m.psi(f, g) * s * f.vol(g.j)
+    -g.r_ij.dot(g.grad_w) / (g.r2 + sph_core::term::eta2(m.h()))
+}
+
+/// Contributions of a fluid–fluid pair to D_i and D_j: K_ij and the Laplacian
+/// factor once, ψ from each side.
+#[inline(always)]
+pub fn pair_rates<D: Dim, M: PairwiseDiffusion<D>>(
+    m: &M,
+    f: &Fields<'_, D>,
+    g: &PairGeom<D>,
+    gs: &PairGeom<D>,
+) -> (f64, f64) {
+    let k = 2.0 * m.coefficient(f, g) * laplacian_factor(m, g);
+    (k * m.psi(f, g) * f.vol(g.j), k * m.psi(f, gs) * f.vol(g.i))
 }
 
 /// Implements [`sph_core::Term`] (class `Diffusive`, frozen in RK4) for a type that
@@ -104,6 +121,27 @@ macro_rules! pairwise_diffusion_term {
                 match <$t as $crate::PairwiseDiffusion<D>>::TARGET {
                     $crate::Target::Density => acc.drho += r,
                     $crate::Target::Pressure => acc.dp += r,
+                }
+            }
+            #[inline(always)]
+            fn pair_both(
+                &self,
+                f: &sph_core::Fields<'_, D>,
+                g: &sph_core::PairGeom<D>,
+                gs: &sph_core::PairGeom<D>,
+                acc_i: &mut sph_core::Rates<D>,
+                acc_j: &mut sph_core::Rates<D>,
+            ) {
+                let (ri, rj) = $crate::pairwise::pair_rates::<D, $t>(self, f, g, gs);
+                match <$t as $crate::PairwiseDiffusion<D>>::TARGET {
+                    $crate::Target::Density => {
+                        acc_i.drho += ri;
+                        acc_j.drho += rj;
+                    }
+                    $crate::Target::Pressure => {
+                        acc_i.dp += ri;
+                        acc_j.dp += rj;
+                    }
                 }
             }
             fn dt_bound(&self) -> Option<f64> {

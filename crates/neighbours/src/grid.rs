@@ -173,6 +173,8 @@ pub struct CellList<D: Dim> {
     pub(crate) compact: bool,
     /// Whether `list16` may be used (see [`CellList::set_compact_list`]).
     pub(crate) allow_compact: bool,
+    /// Largest |j − i| of the current Verlet list.
+    pub(crate) max_offset: usize,
     /// Periodic shift per code (code = Σ_a 3^a (s_a + 1), s_a ∈ {−1, 0, 1}).
     pub(crate) shifts: [D::V; 27],
     pub(crate) list_valid: bool,
@@ -197,6 +199,7 @@ impl<D: Dim> CellList<D> {
             list_shift: Vec::new(),
             compact: false,
             allow_compact: true,
+            max_offset: 0,
             shifts: [D::V::ZERO; 27],
             list_valid: false,
         }

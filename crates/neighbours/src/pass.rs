@@ -2,11 +2,14 @@
 
 use crate::CellList;
 use rayon::prelude::*;
-use sph_core::{Dim, Fields, PairGeom, PairPass};
+use sph_core::{Dim, Fields, PairGeom, PairPass, PairScatter};
 use sph_kernels::Kernel;
 
 /// Particles per rayon work item in a pair pass.
 const MIN_LEN: usize = 128;
+
+/// Most parts of a parallel scatter pass.
+const MAX_PARTS: usize = 64;
 
 impl<D: Dim> CellList<D> {
     /// Runs `pass` for every active particle: gathers its neighbours, evaluates the
@@ -20,35 +23,6 @@ impl<D: Dim> CellList<D> {
         out: &mut [P::Out],
     ) {
         self.run_range(kernel, f, pass, 0, out);
-    }
-
-    /// [`CellList::run_pass`] into chunked storage: `chunks` yields one sink per
-    /// run of `size` consecutive particles (chunk c holds particles `c * size ..`),
-    /// and `put(sink, k, output)` stores the output of the chunk's particle k, for
-    /// every active particle (outputs stored apart or only in part, such as the
-    /// rates' arrays).
-    pub fn run_pass_chunks<K: Kernel, P: PairPass<D>, S: Send>(
-        &self,
-        kernel: &K,
-        f: &Fields<'_, D>,
-        pass: &P,
-        size: usize,
-        chunks: impl IndexedParallelIterator<Item = S>,
-        put: impl Fn(&mut S, usize, P::Out) + Sync,
-    ) where
-        P::Out: Default,
-    {
-        let n = f.x.len();
-        chunks.enumerate().for_each(|(c, mut sink)| {
-            let lo = c * size;
-            for i in lo..(lo + size).min(n) {
-                if pass.active(f, i) {
-                    let mut o = P::Out::default();
-                    self.gather(kernel, f, pass, i, &mut o);
-                    put(&mut sink, i - lo, o);
-                }
-            }
-        });
     }
 
     /// Particles `start..start + out.len()` in parallel, into `out`.
@@ -130,22 +104,131 @@ impl<D: Dim> CellList<D> {
                     if !pass.accepts(f, j) {
                         return;
                     }
-                    let r = r2.sqrt();
-                    // ∇W = r_ij W'(r)/r; zero for coincident particles since r_ij = 0.
-                    let (w, s) = kernel.w_dw_over_r(r);
-                    let g = PairGeom {
-                        i,
-                        j,
-                        r_ij,
-                        r2,
-                        r,
-                        w,
-                        grad_w: r_ij * s,
-                    };
-                    pass.pair(f, &g, &mut acc);
+                    pass.pair(f, &geometry(kernel, i, j, r_ij, r2), &mut acc);
                 },
             );
         }
         pass.finish(f, i, acc, o);
+    }
+
+    /// Runs `pass` over every pair of the current Verlet list once (Newton's
+    /// third law: the pairs (i, j) that [`PairScatter::visits`] accepts, from
+    /// the particles it [`PairScatter::sweeps`]), adding to both particles: in parallel where the set
+    /// is large for its list's index spread, serially otherwise (one thread, a
+    /// small set, or a periodic set, whose wrap-around pairs make the spread the
+    /// whole set).
+    ///
+    /// Particles are sorted by cell, so the neighbours of i lie within
+    /// b = max |j − i| of it. On several threads the set is cut into parts of at
+    /// least 2b particles, balanced by list entries; each part first runs its
+    /// particles but the last b (their pairs stay inside the part), then the seams
+    /// (the last b of each part, whose pairs reach b into the next) run in
+    /// parallel with each other: the seams are 2b apart, so no two threads ever
+    /// add to one particle.
+    pub fn run_pair_scatter<K: Kernel, P: PairScatter<D>>(
+        &self,
+        kernel: &K,
+        f: &Fields<'_, D>,
+        pass: &P,
+    ) {
+        assert!(
+            self.list_valid && self.list_start.len() == f.x.len() + 1,
+            "the scatter pass needs the current Verlet list of the set"
+        );
+        let n = f.x.len();
+        let parts = self.scatter_parts(n);
+        if parts == 1 {
+            self.scatter_range(kernel, f, pass, 0, n);
+            return;
+        }
+        let b = self.max_offset.max(1);
+        // Cuts balanced by list entries; equal counts if that leaves a part short.
+        let mut cut = [0usize; MAX_PARTS + 1];
+        let total = self.list_start[n] as usize;
+        for (p, c) in cut.iter_mut().enumerate().take(parts + 1) {
+            let target = (total * p / parts) as u32;
+            *c = self.list_start[..n].partition_point(|&s| s < target);
+        }
+        cut[parts] = n;
+        if (0..parts).any(|p| cut[p + 1] - cut[p] < 2 * b) {
+            for (p, c) in cut.iter_mut().enumerate().take(parts + 1) {
+                *c = n * p / parts;
+            }
+        }
+        let cut = &cut[..=parts];
+        (0..parts).into_par_iter().for_each(|p| {
+            let hi = if p + 1 == parts { n } else { cut[p + 1] - b };
+            self.scatter_range(kernel, f, pass, cut[p], hi);
+        });
+        (1..parts).into_par_iter().for_each(|p| {
+            self.scatter_range(kernel, f, pass, cut[p] - b, cut[p]);
+        });
+    }
+
+    /// Parts of a scatter pass over `n` particles (1: serial): at most four per
+    /// thread, each at least twice the list's index spread.
+    pub fn scatter_parts(&self, n: usize) -> usize {
+        let threads = rayon::current_num_threads();
+        if threads == 1 {
+            return 1;
+        }
+        let b = self.max_offset.max(1);
+        let parts = (4 * threads).min(n / (2 * b)).min(MAX_PARTS);
+        if parts >= 2 {
+            parts
+        } else {
+            1
+        }
+    }
+
+    /// Particles lo..hi of a scatter pass, serially.
+    fn scatter_range<K: Kernel, P: PairScatter<D>>(
+        &self,
+        kernel: &K,
+        f: &Fields<'_, D>,
+        pass: &P,
+        lo: usize,
+        hi: usize,
+    ) {
+        for i in lo..hi {
+            if !pass.sweeps(f, i) {
+                continue;
+            }
+            let mut acc_i = P::Acc::default();
+            self.list_neighbours(
+                f.x,
+                i,
+                |j| pass.visits(f, i, j),
+                #[inline(always)]
+                |j, r_ij, r2| {
+                    let g = geometry(kernel, i, j, r_ij, r2);
+                    let mut acc_j = P::Acc::default();
+                    pass.pair(f, &g, &g.swapped(), &mut acc_i, &mut acc_j);
+                    // SAFETY: run_pair_scatter's partition gives this thread
+                    // particles lo..hi + b alone (b ≥ j − i); a pass adds to
+                    // j < i only where it does not write (PairScatter::visits).
+                    unsafe { pass.flush(f, j, &acc_j) };
+                },
+            );
+            // SAFETY: as above; i is in lo..hi.
+            unsafe { pass.flush(f, i, &acc_i) };
+        }
+    }
+}
+
+/// The geometry of the pair (i, j) at separation r_ij, |r_ij|² = r2: one kernel
+/// evaluation. ∇W = r_ij W'(r)/r, zero for coincident particles since r_ij = 0.
+#[inline(always)]
+fn geometry<D: Dim, K: Kernel>(kernel: &K, i: usize, j: usize, r_ij: D::V, r2: f64) -> PairGeom<D> {
+    let r = r2.sqrt();
+    let (w, s) = kernel.w_dw_over_r(r);
+    PairGeom {
+        i,
+        j,
+        r_ij,
+        r2,
+        r,
+        w,
+        grad_w: r_ij * s,
     }
 }

@@ -54,12 +54,7 @@ impl<D: Dim> CellList<D> {
     #[inline(always)]
     pub fn for_each_neighbour<F: FnMut(usize, D::V, f64)>(&self, x: &[D::V], i: usize, f: F) {
         if self.list_valid {
-            let (lo, hi) = (self.list_start[i] as usize, self.list_start[i + 1] as usize);
-            if self.compact {
-                self.list_sweep(x, i, &self.list16[lo..hi], lo, f);
-            } else {
-                self.list_sweep(x, i, &self.list[lo..hi], lo, f);
-            }
+            self.list_neighbours(x, i, |_| true, f);
         } else {
             let c = self.cell_coords(i);
             let mut f = f;
@@ -67,14 +62,34 @@ impl<D: Dim> CellList<D> {
         }
     }
 
+    /// The Verlet-list neighbours j of particle i within the support for which
+    /// `keep(j)` holds (tested before j's position is read). The list must be
+    /// current.
+    #[inline(always)]
+    pub(crate) fn list_neighbours<K: Fn(usize) -> bool, F: FnMut(usize, D::V, f64)>(
+        &self,
+        x: &[D::V],
+        i: usize,
+        keep: K,
+        f: F,
+    ) {
+        let (lo, hi) = (self.list_start[i] as usize, self.list_start[i + 1] as usize);
+        if self.compact {
+            self.list_sweep(x, i, &self.list16[lo..hi], lo, keep, f);
+        } else {
+            self.list_sweep(x, i, &self.list[lo..hi], lo, keep, f);
+        }
+    }
+
     /// The list entries `entries` (starting at list position `lo`) of particle i.
     #[inline(always)]
-    fn list_sweep<E: Entry, F: FnMut(usize, D::V, f64)>(
+    fn list_sweep<E: Entry, K: Fn(usize) -> bool, F: FnMut(usize, D::V, f64)>(
         &self,
         x: &[D::V],
         i: usize,
         entries: &[E],
         lo: usize,
+        keep: K,
         mut f: F,
     ) {
         let r2max = self.radius * self.radius;
@@ -82,6 +97,9 @@ impl<D: Dim> CellList<D> {
         if self.list_shift.is_empty() {
             for &e in entries {
                 let j = e.decode(i);
+                if !keep(j) {
+                    continue;
+                }
                 let r = xi - x[j];
                 let r2 = r.norm2();
                 if r2 < r2max {
@@ -92,6 +110,9 @@ impl<D: Dim> CellList<D> {
             let codes = &self.list_shift[lo..lo + entries.len()];
             for (&e, &code) in entries.iter().zip(codes) {
                 let j = e.decode(i);
+                if !keep(j) {
+                    continue;
+                }
                 let r = (xi - x[j]) - self.shifts[code as usize];
                 let r2 = r.norm2();
                 if r2 < r2max {
@@ -183,6 +204,7 @@ impl<D: Dim> CellList<D> {
             self.list = list;
         }
         self.compact = compact;
+        self.max_offset = max_offset;
         self.list_shift = shift;
         self.list_valid = true;
     }

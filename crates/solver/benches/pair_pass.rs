@@ -1,7 +1,8 @@
 //! The fused pair pass of five presets on the dam break at dx = 0.01 (24 218
 //! particles, Wendland C2), after a warm-up to t = 0.05 s so that the surge has
-//! started: one pass, with the pre-pass results of the latest evaluation, and
-//! one whole right-hand-side evaluation (wall, renormalisation and shifting
+//! started: one pass (each pair once, as the solver runs it, and gathered per
+//! particle, each pair from both sides), with the pre-pass results of the latest
+//! evaluation, and one whole right-hand-side evaluation (wall, renormalisation and shifting
 //! pre-passes included).
 //!
 //! `cargo bench -p sph-solver --bench pair_pass`
@@ -41,6 +42,11 @@ fn pair_pass(c: &mut Criterion) {
         g.throughput(Throughput::Elements(sim.len() as u64));
         g.bench_function(format!("{name}/fused_pass"), |b| {
             b.iter(|| sim.pair_pass(EvalMode::Combined))
+        });
+        // The same pass gathered per particle, each pair from both sides (it
+        // allocates its output, 112 B per particle, at each call).
+        g.bench_function(format!("{name}/gathered_pass"), |b| {
+            b.iter(|| sim.gathered_rates(EvalMode::Combined))
         });
         g.bench_function(format!("{name}/evaluation"), |b| {
             b.iter(|| sim.evaluate(EvalMode::Combined))

@@ -4,8 +4,7 @@ use crate::setup::ParticleSet;
 use rayon::prelude::*;
 use sph_core::{
     permute_in_place, retain_mask, Aux, Derived, Dim, Eos, EquationOfState, EvalMode, Evolved,
-    Fields, Kind, Needs, Parts, RateArray, RatePair, Rates, RhsPass, ShapeVisitor, Shaped, State,
-    System, Term, Vector, RATE_CHUNK,
+    Fields, Kind, Needs, Parts, RateArray, RatePair, Rates, Shaped, State, System, Term, Vector,
 };
 use sph_diffusion::{DensityFilter, Mls, Shepard};
 use sph_kernels::Kernel;
@@ -506,7 +505,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         }
         let mut rates = std::mem::take(&mut self.rates);
         let mut frozen = std::mem::take(&mut self.frozen);
-        self.terms.with_shape(RhsVisitor {
+        self.terms.with_shape(crate::fused::RhsVisitor {
             cells: &self.cells,
             kernel: &self.kernel,
             f: self.fields(),
@@ -623,44 +622,5 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> System<D> for Simulation<D, K, T> {
 
     fn set_time(&mut self, t: f64) {
         self.t = t;
-    }
-}
-
-/// Runs the fused pair pass for the concrete type of the active terms.
-struct RhsVisitor<'a, D: Dim, K: Kernel> {
-    cells: &'a CellList<D>,
-    kernel: &'a K,
-    f: Fields<'a, D>,
-    mode: EvalMode,
-    rates: &'a mut RateArray<D>,
-    frozen: &'a mut RateArray<D>,
-}
-
-impl<D: Dim, K: Kernel> ShapeVisitor<D> for RhsVisitor<'_, D, K> {
-    type Out = ();
-    fn visit<T: Term<D>>(self, t: &T) {
-        let (c, k, f, r) = (self.cells, self.kernel, &self.f, self.rates);
-        match self.mode {
-            EvalMode::Combined => {
-                let pass = RhsPass::<D, T, 0, Rates<D>>::new(t);
-                c.run_pass_chunks(k, f, &pass, RATE_CHUNK, r.par_chunks_mut(), |q, i, o| {
-                    q.set(i, o)
-                });
-            }
-            EvalMode::StandardOnly => {
-                let pass = RhsPass::<D, T, 2, Rates<D>>::new(t);
-                c.run_pass_chunks(k, f, &pass, RATE_CHUNK, r.par_chunks_mut(), |q, i, o| {
-                    q.set(i, o)
-                });
-            }
-            EvalMode::Split => {
-                let pass = RhsPass::<D, T, 1, RatePair<D>>::new(t);
-                let chunks = r.par_chunks_mut().zip(self.frozen.par_chunks_mut());
-                c.run_pass_chunks(k, f, &pass, RATE_CHUNK, chunks, |(q, d), i, o| {
-                    q.set(i, o.q);
-                    d.set(i, o.d);
-                });
-            }
-        }
     }
 }

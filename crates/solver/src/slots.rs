@@ -159,6 +159,30 @@ impl<D: Dim> Term<D> for StandardTerms<D> {
     ) {
         self.tuple().particle_mode(mode, f, i, q, d)
     }
+    fn pair_both(
+        &self,
+        f: &Fields<'_, D>,
+        g: &PairGeom<D>,
+        gs: &PairGeom<D>,
+        acc_i: &mut Rates<D>,
+        acc_j: &mut Rates<D>,
+    ) {
+        self.tuple().pair_both(f, g, gs, acc_i, acc_j)
+    }
+    #[allow(clippy::too_many_arguments)]
+    fn pair_mode_both(
+        &self,
+        mode: EvalMode,
+        f: &Fields<'_, D>,
+        g: &PairGeom<D>,
+        gs: &PairGeom<D>,
+        qi: &mut Rates<D>,
+        di: &mut Rates<D>,
+        qj: &mut Rates<D>,
+        dj: &mut Rates<D>,
+    ) {
+        self.tuple().pair_mode_both(mode, f, g, gs, qi, di, qj, dj)
+    }
 }
 
 impl<D: Dim> Shaped<D> for StandardTerms<D> {

@@ -41,21 +41,42 @@ impl ArtificialViscosity {
     }
 }
 
+impl ArtificialViscosity {
+    /// Π_ij = −α c̄ h (u_ij·r_ij)⁻ / ((r² + η²) ρ̄), with c̄ and ρ̄ the pair means
+    /// (one division), symmetric in i and j.
+    #[inline(always)]
+    fn pi<D: Dim>(&self, f: &Fields<'_, D>, g: &PairGeom<D>) -> f64 {
+        let (i, j) = (g.i, g.j);
+        let u_ij = f.u_visc[i] - f.u_visc[j];
+        // Branch-free: receding pairs (u_ij·r_ij ≥ 0) get ur = 0, hence Π_ij = 0.
+        let ur = u_ij.dot(g.r_ij).min(0.0);
+        let c_bar = 0.5 * (f.c(i) + f.c(j));
+        let rho_bar = 0.5 * (f.rho[i] + f.rho[j]);
+        -self.alpha * c_bar * self.h * ur / ((g.r2 + eta2(self.h)) * rho_bar)
+    }
+}
+
 impl<D: Dim> Term<D> for ArtificialViscosity {
     fn class(&self) -> TermClass {
         TermClass::Diffusive
     }
     #[inline(always)]
     fn pair(&self, f: &Fields<'_, D>, g: &PairGeom<D>, acc: &mut Rates<D>) {
-        let (i, j) = (g.i, g.j);
-        let u_ij = f.u_visc[i] - f.u_visc[j];
-        // Branch-free: receding pairs (u_ij·r_ij ≥ 0) get ur = 0, hence Π_ij = 0.
-        let ur = u_ij.dot(g.r_ij).min(0.0);
-        // Π_ij = −α c̄ h ur / ((r² + η²) ρ̄), with c̄ and ρ̄ the pair means (one division).
-        let c_bar = 0.5 * (f.c(i) + f.c(j));
-        let rho_bar = 0.5 * (f.rho[i] + f.rho[j]);
-        let pi_ij = -self.alpha * c_bar * self.h * ur / ((g.r2 + eta2(self.h)) * rho_bar);
-        acc.du -= g.grad_w * (f.m[j] * pi_ij);
+        acc.du -= g.grad_w * (f.m[g.j] * self.pi(f, g));
+    }
+    // Π_ij = Π_ji: once for both sides, ∇_jW_ji = −∇_iW_ij.
+    #[inline(always)]
+    fn pair_both(
+        &self,
+        f: &Fields<'_, D>,
+        g: &PairGeom<D>,
+        _gs: &PairGeom<D>,
+        acc_i: &mut Rates<D>,
+        acc_j: &mut Rates<D>,
+    ) {
+        let pi = self.pi(f, g);
+        acc_i.du -= g.grad_w * (f.m[g.j] * pi);
+        acc_j.du += g.grad_w * (f.m[g.i] * pi);
     }
     fn dt_bound(&self) -> Option<f64> {
         (self.alpha > 0.0).then(|| self.k_alpha * self.h / (self.alpha * self.eos.c0()))

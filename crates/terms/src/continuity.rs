@@ -25,6 +25,20 @@ impl<D: Dim> Term<D> for Continuity {
         let u_ji = f.u[g.j] - f.u[g.i];
         acc.drho -= f.rho[g.i] * u_ji.dot(g.grad_w) * f.vol(g.j);
     }
+    // (u_i − u_j)·∇_jW_ji = (u_j − u_i)·∇_iW_ij: one dot product for both sides.
+    #[inline(always)]
+    fn pair_both(
+        &self,
+        f: &Fields<'_, D>,
+        g: &PairGeom<D>,
+        _gs: &PairGeom<D>,
+        acc_i: &mut Rates<D>,
+        acc_j: &mut Rates<D>,
+    ) {
+        let d = (f.u[g.j] - f.u[g.i]).dot(g.grad_w);
+        acc_i.drho -= f.rho[g.i] * d * f.vol(g.j);
+        acc_j.drho -= f.rho[g.j] * d * f.vol(g.i);
+    }
     fn info(&self) -> Vec<TermInfo> {
         vec![TermInfo::new("continuity")]
     }

@@ -63,6 +63,30 @@ impl<D: Dim> Term<D> for PressureGradient {
         }
         acc.du -= g.grad_w * c;
     }
+    // Both fluid: the pair's pressure factor once, ∇_jW_ji = −∇_iW_ij.
+    #[inline(always)]
+    fn pair_both(
+        &self,
+        f: &Fields<'_, D>,
+        g: &PairGeom<D>,
+        _gs: &PairGeom<D>,
+        acc_i: &mut Rates<D>,
+        acc_j: &mut Rates<D>,
+    ) {
+        let (i, j) = (g.i, g.j);
+        let (ci, cj) = match self.form {
+            PressureForm::Symmetric => {
+                let s = f.p_rho2(i) + f.p_rho2(j);
+                (f.m[j] * s, f.m[i] * s)
+            }
+            PressureForm::Sum => {
+                let s = f.p[i] + f.p[j];
+                (s * f.vol(j) / f.rho[i], s * f.vol(i) / f.rho[j])
+            }
+        };
+        acc_i.du -= g.grad_w * ci;
+        acc_j.du += g.grad_w * cj;
+    }
     fn info(&self) -> Vec<TermInfo> {
         let form = match self.form {
             PressureForm::Symmetric => "symmetric",

@@ -1,0 +1,175 @@
+//! The fused right-hand side with Newton's third law: each pair (i, j), i < j,
+//! is visited once and adds to both particles.
+//!
+//! The gather pass ([`crate::RhsPass`]) visits every pair twice, once from each
+//! side, and computes the geometry (distance, kernel and its gradient) and every
+//! term both times. The scatter pass computes the geometry once and lets each
+//! term give both contributions ([`Term::pair_both`]); the contributions to j
+//! are added to j's rates directly, so the pass that drives it
+//! (`CellList::run_pair_scatter`) partitions the particles so that no two
+//! threads add to one particle at the same time.
+
+use crate::dim::Dim;
+use crate::rates::{RateArray, SharedRates};
+use crate::rhs::{finish_particle, RatePair};
+use crate::term::{EvalMode, Fields, PairGeom, Term};
+use rayon::prelude::*;
+
+/// A pair pass that visits each pair once, i < j, and adds to both particles.
+pub trait PairScatter<D: Dim>: Sync {
+    /// Per-particle accumulator.
+    type Acc: Copy + Send + Default;
+    /// Whether the neighbours of particle i are swept.
+    fn sweeps(&self, f: &Fields<'_, D>, i: usize) -> bool;
+    /// Whether the pair (i, j) is visited from i (default: j > i, so that each
+    /// pair is visited once). A pass may visit a pair with j < i from i where
+    /// j is never swept, provided [`PairScatter::flush`] does not write to j.
+    #[inline(always)]
+    fn visits(&self, _f: &Fields<'_, D>, i: usize, j: usize) -> bool {
+        j > i
+    }
+    /// The pair (i, j): `g` seen from i, `gs` from j; contributions to i go into
+    /// `acc_i`, to j into `acc_j`.
+    fn pair(
+        &self,
+        f: &Fields<'_, D>,
+        g: &PairGeom<D>,
+        gs: &PairGeom<D>,
+        acc_i: &mut Self::Acc,
+        acc_j: &mut Self::Acc,
+    );
+    /// Adds an accumulator to the output of particle i.
+    ///
+    /// # Safety
+    /// No other thread may access particle i's output during the call.
+    unsafe fn flush(&self, f: &Fields<'_, D>, i: usize, acc: &Self::Acc);
+}
+
+/// The fused right-hand side of a term set as a [`PairScatter`] (the mode is a
+/// const parameter as in [`crate::RhsPass`]: 0 combined, 1 split, 2 standard
+/// only). Only fluid particles are swept: fluid–fluid pairs from the lower index
+/// through [`Term::pair_mode_both`], every fluid–wall pair from its fluid
+/// particle through [`Term::pair_mode`] (walls receive no rates).
+pub struct RhsScatter<'a, D: Dim, T: Term<D>, const MODE: u8> {
+    terms: &'a T,
+    q: SharedRates<'a, D>,
+    d: Option<SharedRates<'a, D>>,
+}
+
+impl<'a, D: Dim, T: Term<D>, const MODE: u8> RhsScatter<'a, D, T, MODE> {
+    /// The mode of this instantiation.
+    pub const MODE_VALUE: EvalMode = match MODE {
+        0 => EvalMode::Combined,
+        1 => EvalMode::Split,
+        _ => EvalMode::StandardOnly,
+    };
+
+    /// The pass for `terms`, adding Q (or Q + D) into `q` and, in the split
+    /// mode, D into `d`. Zeroes the fluid particles' entries first.
+    pub fn new(
+        terms: &'a T,
+        f: &Fields<'_, D>,
+        q: &'a mut RateArray<D>,
+        d: Option<&'a mut RateArray<D>>,
+    ) -> Self {
+        assert_eq!(
+            d.is_some(),
+            MODE == 1,
+            "a D array exactly in the split mode"
+        );
+        q.zero_where(|i| f.is_fluid(i));
+        let d = d.map(|d| {
+            d.zero_where(|i| f.is_fluid(i));
+            d.shared()
+        });
+        RhsScatter {
+            terms,
+            q: q.shared(),
+            d,
+        }
+    }
+}
+
+impl<D: Dim, T: Term<D>, const MODE: u8> PairScatter<D> for RhsScatter<'_, D, T, MODE> {
+    type Acc = RatePair<D>;
+    #[inline(always)]
+    fn sweeps(&self, f: &Fields<'_, D>, i: usize) -> bool {
+        f.is_fluid(i)
+    }
+    #[inline(always)]
+    fn visits(&self, f: &Fields<'_, D>, i: usize, j: usize) -> bool {
+        j > i || !f.is_fluid(j)
+    }
+    #[inline(always)]
+    fn pair(
+        &self,
+        f: &Fields<'_, D>,
+        g: &PairGeom<D>,
+        gs: &PairGeom<D>,
+        ai: &mut RatePair<D>,
+        aj: &mut RatePair<D>,
+    ) {
+        // i is fluid (only fluid particles are swept).
+        let m = Self::MODE_VALUE;
+        if f.is_fluid(g.j) {
+            self.terms
+                .pair_mode_both(m, f, g, gs, &mut ai.q, &mut ai.d, &mut aj.q, &mut aj.d)
+        } else {
+            self.terms.pair_mode(m, f, g, &mut ai.q, &mut ai.d)
+        }
+    }
+    #[inline(always)]
+    unsafe fn flush(&self, f: &Fields<'_, D>, i: usize, acc: &RatePair<D>) {
+        if f.is_fluid(i) {
+            // SAFETY: exclusive access to entry i is the caller's obligation.
+            unsafe {
+                self.q.add(i, &acc.q);
+                if let Some(d) = &self.d {
+                    d.add(i, &acc.d);
+                }
+            }
+        }
+    }
+}
+
+/// After a scatter pass: the per-particle parts and the advection velocity of
+/// every fluid particle ([`finish_particle`]), in parallel.
+pub fn finish_scatter<D: Dim, T: Term<D>>(
+    terms: &T,
+    mode: EvalMode,
+    f: &Fields<'_, D>,
+    q: &mut RateArray<D>,
+    d: Option<&mut RateArray<D>>,
+) {
+    use crate::rates::RATE_CHUNK;
+    let one = |c: usize,
+               qc: &mut crate::RateChunk<'_, D>,
+               mut dc: Option<&mut crate::RateChunk<'_, D>>| {
+        for k in 0..qc.len() {
+            let i = c * RATE_CHUNK + k;
+            if !f.is_fluid(i) {
+                continue;
+            }
+            let mut acc = RatePair {
+                q: qc.get(k),
+                d: dc.as_ref().map_or(Default::default(), |d| d.get(k)),
+            };
+            finish_particle(terms, mode, f, i, &mut acc);
+            qc.set(k, acc.q);
+            if let Some(d) = dc.as_mut() {
+                d.set(k, acc.d);
+            }
+        }
+    };
+    match d {
+        Some(d) => q
+            .par_chunks_mut()
+            .zip(d.par_chunks_mut())
+            .enumerate()
+            .for_each(|(c, (mut qc, mut dc))| one(c, &mut qc, Some(&mut dc))),
+        None => q
+            .par_chunks_mut()
+            .enumerate()
+            .for_each(|(c, mut qc)| one(c, &mut qc, None)),
+    }
+}

@@ -1,0 +1,116 @@
+//! The fused pass with Newton's third law (each pair once, added to both
+//! particles) gives the rates of the gathering pass (each pair from both sides)
+//! to round-off: serially, on several threads, and in every evaluation mode, for
+//! presets that exercise walls, frozen diffusion, shifting with the consistent
+//! terms, an evolved pressure and an evolved mass.
+
+use sph_core::{EvalMode, Kind, RatePair, System, D2};
+use sph_kernels::WendlandC2;
+use sph_solver::Simulation;
+
+type Sim = Simulation<D2, WendlandC2, sph_solver::slots::StandardTerms<D2>>;
+
+fn root() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// The dam break at dx = 0.025 with a preset, run 30 steps from rest.
+fn developed(preset: &str) -> Sim {
+    let text = std::fs::read_to_string(root().join("validation/dambreak/scene.ron")).unwrap();
+    let (scene, _) =
+        sph_scene::parse_scene("dambreak", &text, &[("dx".into(), "0.025".into())]).unwrap();
+    let file = root().join(format!("schemes/{preset}.ron"));
+    let text = std::fs::read_to_string(&file).unwrap();
+    let (scheme, _) = sph_scene::parse_scheme(preset, &text, &[]).unwrap();
+    let mut sim = sph_solver::build::<D2, WendlandC2>(&scene, &scheme).unwrap();
+    let mut step = sph_solver::stepper(&scene, &scheme, &mut sim);
+    for _ in 0..30 {
+        step(&mut sim);
+    }
+    sim
+}
+
+/// Evaluates in a pool of `threads` threads (checking that the pass runs in
+/// parallel parts exactly when `parts` > 1); the rates each pair once, and the
+/// same rates gathered per particle on the same fields.
+fn rates_in_pool(
+    sim: &mut Sim,
+    threads: usize,
+    parts: usize,
+    mode: EvalMode,
+) -> (Vec<RatePair<D2>>, Vec<RatePair<D2>>) {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        sim.evaluate(mode);
+        let n = sim.len();
+        let ran = sim.cells.scatter_parts(n);
+        assert!(
+            (ran > 1) == (parts > 1),
+            "{threads} threads: {ran} parts (serial: 1), {parts} expected"
+        );
+        let mut rates = sim.rates();
+        if mode == EvalMode::StandardOnly {
+            // The stage evaluates Q alone; D is the one frozen before.
+            rates.iter_mut().for_each(|r| r.d = Default::default());
+        }
+        (rates, sim.gathered_rates(mode))
+    })
+}
+
+/// Largest difference of each field over the fluid particles, relative to the
+/// field's largest magnitude.
+fn worst(a: &[RatePair<D2>], b: &[RatePair<D2>], kind: &[Kind]) -> f64 {
+    let fields = |r: &RatePair<D2>| {
+        [
+            r.q.dx.x, r.q.dx.y, r.q.du.x, r.q.du.y, r.q.drho, r.q.dp, r.q.dm, r.d.dx.x, r.d.dx.y,
+            r.d.du.x, r.d.du.y, r.d.drho, r.d.dp, r.d.dm,
+        ]
+    };
+    let mut scale = [0.0f64; 14];
+    let mut diff = [0.0f64; 14];
+    for ((ra, rb), k) in a.iter().zip(b).zip(kind) {
+        if *k != Kind::Fluid {
+            continue;
+        }
+        for (c, (x, y)) in fields(ra).iter().zip(fields(rb)).enumerate() {
+            scale[c] = scale[c].max(x.abs());
+            diff[c] = diff[c].max((x - y).abs());
+        }
+    }
+    diff.iter()
+        .zip(scale)
+        .map(|(d, s)| if s > 0.0 { d / s } else { *d })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn each_pair_once_gives_the_gathered_rates() {
+    for preset in [
+        "molteni",
+        "delta-plus-consistent",
+        "edac",
+        "delta-ale",
+        "riemann-pvrs",
+    ] {
+        let mut sim = developed(preset);
+        for mode in [EvalMode::Combined, EvalMode::Split, EvalMode::StandardOnly] {
+            // One thread: serial; three: in parallel parts.
+            for (threads, parts) in [(1, 1), (3, 2)] {
+                let (scattered, gathered) = rates_in_pool(&mut sim, threads, parts, mode);
+                assert!(
+                    gathered.iter().any(|r| r.q.du.length() > 0.0),
+                    "{preset}: the rates are not zero"
+                );
+                let e = worst(&gathered, &scattered, &sim.kind);
+                assert!(
+                    e < 1e-11,
+                    "{preset} {mode:?}, {threads} threads: relative difference {e:e}"
+                );
+                eprintln!("{preset} {mode:?} {threads} threads: {e:e}");
+            }
+        }
+    }
+}
