@@ -63,14 +63,7 @@ impl<D: Dim> RateChunk<'_, D> {
     /// The rates of the chunk's particle `k` (zero in the fields that are not stored).
     #[inline(always)]
     pub fn get(&self, k: usize) -> Rates<D> {
-        let c = self.core[k];
-        Rates {
-            dx: c.dx,
-            du: c.du,
-            drho: c.drho,
-            dp: if self.stored.p { self.dp[k] } else { 0.0 },
-            dm: if self.stored.m { self.dm[k] } else { 0.0 },
-        }
+        fetch(self.core, self.dp, self.dm, self.stored, k)
     }
 
     /// Number of particles in the chunk.
@@ -104,6 +97,19 @@ fn put<D: Dim>(
     }
     if stored.m {
         dm[k] = r.dm;
+    }
+}
+
+/// Reads entry `k` of the arrays (zero in dp, dm where not stored).
+#[inline(always)]
+fn fetch<D: Dim>(core: &[Core<D>], dp: &[f64], dm: &[f64], stored: Evolved, k: usize) -> Rates<D> {
+    let c = core[k];
+    Rates {
+        dx: c.dx,
+        du: c.du,
+        drho: c.drho,
+        dp: if stored.p { dp[k] } else { 0.0 },
+        dm: if stored.m { dm[k] } else { 0.0 },
     }
 }
 
@@ -152,14 +158,7 @@ impl<D: Dim> RateArray<D> {
     /// The rates of particle `i` (zero in the fields that are not stored).
     #[inline(always)]
     pub fn get(&self, i: usize) -> Rates<D> {
-        let c = self.core[i];
-        Rates {
-            dx: c.dx,
-            du: c.du,
-            drho: c.drho,
-            dp: if self.stored.p { self.dp[i] } else { 0.0 },
-            dm: if self.stored.m { self.dm[i] } else { 0.0 },
-        }
+        fetch(&self.core, &self.dp, &self.dm, self.stored, i)
     }
 
     /// Stores the rates of particle `i` (the fields that are not stored are dropped).
@@ -252,16 +251,6 @@ unsafe impl<D: Dim> Send for SharedRates<'_, D> {}
 unsafe impl<D: Dim> Sync for SharedRates<'_, D> {}
 
 impl<D: Dim> SharedRates<'_, D> {
-    /// Number of particles.
-    pub fn len(&self) -> usize {
-        self.len
-    }
-
-    /// True when it holds no particle.
-    pub fn is_empty(&self) -> bool {
-        self.len == 0
-    }
-
     /// Adds `r` to the rates of particle `i` (the fields that are not stored are
     /// dropped).
     ///
