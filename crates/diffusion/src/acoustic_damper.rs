@@ -64,6 +64,21 @@ impl<D: Dim> Term<D> for AcousticDamper {
         let xi = self.alpha2 * self.rho0 * self.c0 * self.h;
         acc.du += g.grad_w * (xi * (ci + cj) * f.vol(g.j) / f.rho[g.i]);
     }
+    // Both fluid: ċ_i + ċ_j is symmetric and ∇_jW_ji = −∇_iW_ij.
+    #[inline(always)]
+    fn pair_both(
+        &self,
+        f: &Fields<'_, D>,
+        g: &PairGeom<D>,
+        _gs: &PairGeom<D>,
+        acc_i: &mut Rates<D>,
+        acc_j: &mut Rates<D>,
+    ) {
+        let c = &f.aux.div_u;
+        let s = self.alpha2 * self.rho0 * self.c0 * self.h * (c[g.i] + c[g.j]);
+        acc_i.du += g.grad_w * (s * f.vol(g.j) / f.rho[g.i]);
+        acc_j.du -= g.grad_w * (s * f.vol(g.i) / f.rho[g.j]);
+    }
     fn dt_bound(&self) -> Option<f64> {
         (self.alpha2 > 0.0).then(|| K_AD * self.h / (self.alpha2 * self.c0))
     }

@@ -23,6 +23,23 @@ pub fn viscous_pair<D: Dim>(f: &Fields<'_, D>, g: &PairGeom<D>, c: f64, rho0: f6
     g.grad_w * (c * rho0 / f.rho[i] * pi_ij * f.vol(j))
 }
 
+/// [`viscous_pair`] for both particles of a fluid pair: π_ji = π_ij and
+/// ∇_jW_ji = −∇_iW_ij, so one π serves both sides (c symmetric in the pair).
+#[inline(always)]
+pub fn viscous_pair_both<D: Dim>(
+    f: &Fields<'_, D>,
+    g: &PairGeom<D>,
+    c: f64,
+    rho0: f64,
+) -> (D::V, D::V) {
+    let (i, j) = (g.i, g.j);
+    let s = c * rho0 * (f.u_visc[i] - f.u_visc[j]).dot(g.r_ij) / g.r2;
+    (
+        g.grad_w * (s * f.vol(j) / f.rho[i]),
+        g.grad_w * (-s * f.vol(i) / f.rho[j]),
+    )
+}
+
 /// α h c0 ρ0 Σ π_ij ∇W V_j / ρ_i.
 #[derive(Copy, Clone, Debug)]
 pub struct DeltaSphViscosity {
@@ -45,6 +62,19 @@ impl<D: Dim> Term<D> for DeltaSphViscosity {
     #[inline(always)]
     fn pair(&self, f: &Fields<'_, D>, g: &PairGeom<D>, acc: &mut Rates<D>) {
         acc.du += viscous_pair(f, g, self.alpha * self.h * self.c0, self.rho0);
+    }
+    #[inline(always)]
+    fn pair_both(
+        &self,
+        f: &Fields<'_, D>,
+        g: &PairGeom<D>,
+        _gs: &PairGeom<D>,
+        acc_i: &mut Rates<D>,
+        acc_j: &mut Rates<D>,
+    ) {
+        let (a, b) = viscous_pair_both(f, g, self.alpha * self.h * self.c0, self.rho0);
+        acc_i.du += a;
+        acc_j.du += b;
     }
     fn dt_bound(&self) -> Option<f64> {
         (self.alpha > 0.0).then(|| self.k_alpha * self.h / (self.alpha * self.c0))

@@ -44,6 +44,20 @@ impl<D: Dim> Term<D> for EdacPressure {
         Term::<D>::pair(&Continuity, f, g, &mut r);
         acc.dp += self.c0 * self.c0 * r.drho;
     }
+    #[inline(always)]
+    fn pair_both(
+        &self,
+        f: &Fields<'_, D>,
+        g: &PairGeom<D>,
+        gs: &PairGeom<D>,
+        acc_i: &mut Rates<D>,
+        acc_j: &mut Rates<D>,
+    ) {
+        let (mut ri, mut rj) = (Rates::<D>::default(), Rates::<D>::default());
+        Term::<D>::pair_both(&Continuity, f, g, gs, &mut ri, &mut rj);
+        acc_i.dp += self.c0 * self.c0 * ri.drho;
+        acc_j.dp += self.c0 * self.c0 * rj.drho;
+    }
     fn info(&self) -> Vec<TermInfo> {
         vec![TermInfo::new("edac-pressure")]
     }

@@ -28,7 +28,7 @@ mod xsph;
 
 pub use acoustic_damper::{AcousticDamper, K_AD};
 pub use antuono::{corrected_jump, Antuono};
-pub use delta_sph_viscosity::{viscous_pair, DeltaSphViscosity};
+pub use delta_sph_viscosity::{viscous_pair, viscous_pair_both, DeltaSphViscosity};
 pub use edac::{edac, Edac, EdacDamping, EdacPressure};
 pub use fatehi_manzari::FatehiManzari;
 pub use ferrari::Ferrari;

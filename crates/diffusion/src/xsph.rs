@@ -28,6 +28,21 @@ impl<D: Dim> Term<D> for Xsph {
         let rho_bar = 0.5 * (f.rho[g.i] + f.rho[g.j]);
         acc.dx += (f.u[g.j] - f.u[g.i]) * (self.epsilon * f.m[g.j] / rho_bar * g.w);
     }
+    // Both particles are fluid; u_ij W_ij changes sign, ρ̄_ij does not.
+    #[inline(always)]
+    fn pair_both(
+        &self,
+        f: &Fields<'_, D>,
+        g: &PairGeom<D>,
+        _gs: &PairGeom<D>,
+        acc_i: &mut Rates<D>,
+        acc_j: &mut Rates<D>,
+    ) {
+        let rho_bar = 0.5 * (f.rho[g.i] + f.rho[g.j]);
+        let d = (f.u[g.j] - f.u[g.i]) * (self.epsilon / rho_bar * g.w);
+        acc_i.dx += d * f.m[g.j];
+        acc_j.dx -= d * f.m[g.i];
+    }
     fn info(&self) -> Vec<TermInfo> {
         vec![TermInfo::new("xsph").num("epsilon", self.epsilon)]
     }

@@ -124,6 +124,26 @@ impl<D: Dim> Term<D> for RiemannSph {
         acc.drho -= f.rho[g.i] * flux.du * e_grad * vj;
         acc.du += g.grad_w * (-flux.dp * vj / f.rho[g.i]);
     }
+    // The pair's Riemann problem seen from j is the mirrored one (L and R swapped,
+    // velocities along −e): u_E changes sign, P_E does not, so du changes sign and dp
+    // does not; e_grad is the same from both sides. One solution serves both.
+    #[inline(always)]
+    fn pair_both(
+        &self,
+        f: &Fields<'_, D>,
+        g: &PairGeom<D>,
+        _gs: &PairGeom<D>,
+        acc_i: &mut Rates<D>,
+        acc_j: &mut Rates<D>,
+    ) {
+        let flux = self.flux(f, g);
+        let (i, j) = (g.i, g.j);
+        let e_grad = -g.r_ij.dot(g.grad_w) / g.r;
+        acc_i.drho -= f.rho[i] * flux.du * e_grad * f.vol(j);
+        acc_j.drho += f.rho[j] * flux.du * e_grad * f.vol(i);
+        acc_i.du += g.grad_w * (-flux.dp * f.vol(j) / f.rho[i]);
+        acc_j.du += g.grad_w * (flux.dp * f.vol(i) / f.rho[j]);
+    }
     fn dt_bound(&self) -> Option<f64> {
         sph_diffusion::delta_bound(self.radius / (2.0 * self.h), self.h, self.c0)
     }

@@ -26,7 +26,7 @@
 //! Generalization to a quasi-Lagrangian model", Phys. Fluids 33 (2021) 015102.
 
 use sph_core::{Dim, Fields, Matrix, Needs, PairGeom, Rates, Term, TermInfo};
-use sph_diffusion::{corrected_jump, viscous_pair, PairwiseDiffusion};
+use sph_diffusion::{corrected_jump, viscous_pair, viscous_pair_both, PairwiseDiffusion};
 
 /// Harmonic mean 2ab/(a + b), zero when either vanishes.
 #[inline(always)]
@@ -68,16 +68,36 @@ pub struct LesViscosity {
     pub k_nu: f64,
 }
 
+impl LesViscosity {
+    /// K ν_ij^T of the pair: K = 2(d + 2) times the harmonic mean of ν_i^T, ν_j^T.
+    #[inline(always)]
+    fn pair_coefficient<D: Dim>(&self, f: &Fields<'_, D>, g: &PairGeom<D>) -> f64 {
+        let c = (self.cs * self.l).powi(2);
+        let nu = harmonic(c * strain(f, g.i), c * strain(f, g.j));
+        2.0 * (D::N as f64 + 2.0) * nu
+    }
+}
+
 impl<D: Dim> Term<D> for LesViscosity {
     fn needs(&self) -> Needs {
         Needs::GRAD_U
     }
     #[inline(always)]
     fn pair(&self, f: &Fields<'_, D>, g: &PairGeom<D>, acc: &mut Rates<D>) {
-        let c = (self.cs * self.l).powi(2);
-        let nu = harmonic(c * strain(f, g.i), c * strain(f, g.j));
-        let k = 2.0 * (D::N as f64 + 2.0);
-        acc.du += viscous_pair(f, g, k * nu, self.rho0);
+        acc.du += viscous_pair(f, g, self.pair_coefficient(f, g), self.rho0);
+    }
+    #[inline(always)]
+    fn pair_both(
+        &self,
+        f: &Fields<'_, D>,
+        g: &PairGeom<D>,
+        _gs: &PairGeom<D>,
+        acc_i: &mut Rates<D>,
+        acc_j: &mut Rates<D>,
+    ) {
+        let (a, b) = viscous_pair_both(f, g, self.pair_coefficient(f, g), self.rho0);
+        acc_i.du += a;
+        acc_j.du += b;
     }
     fn flow_dt_bound(&self, f: &Fields<'_, D>) -> Option<f64> {
         let nu = (self.cs * self.l).powi(2) * max_strain(f);

@@ -79,6 +79,33 @@ impl<D: Dim> Term<D> for QuasiLagrangian {
             acc.dm += f.vol(i) * (du_j * rho_j + du_i * rho_i).dot(g.grad_w) * vj;
         }
     }
+    // Seen from j, ∇_jW_ji = −∇_iW_ij: the density and momentum parts take δu_i·∇_iW_ij,
+    // and the mass flux changes sign (dm_j = −dm_i, mass conserved pairwise).
+    #[inline(always)]
+    fn pair_both(
+        &self,
+        f: &Fields<'_, D>,
+        g: &PairGeom<D>,
+        _gs: &PairGeom<D>,
+        acc_i: &mut Rates<D>,
+        acc_j: &mut Rates<D>,
+    ) {
+        let (i, j) = (g.i, g.j);
+        let (du_i, du_j) = (f.aux.delta_u[i], f.aux.delta_u[j]);
+        let (rho_i, rho_j) = (f.rho[i], f.rho[j]);
+        let (vi, vj) = (f.vol(i), f.vol(j));
+        let (di, dj) = (du_i.dot(g.grad_w), du_j.dot(g.grad_w));
+        let u_ji = f.u[j] - f.u[i];
+        acc_i.drho += (rho_j - rho_i) * dj * vj;
+        acc_j.drho += (rho_j - rho_i) * di * vi;
+        acc_i.du += u_ji * (f.m[j] * dj / rho_i);
+        acc_j.du += u_ji * (f.m[i] * di / rho_j);
+        if self.mass {
+            let dm = vi * (du_j * rho_j + du_i * rho_i).dot(g.grad_w) * vj;
+            acc_i.dm += dm;
+            acc_j.dm -= dm;
+        }
+    }
     fn info(&self) -> Vec<TermInfo> {
         vec![TermInfo::new(if self.mass {
             "delta-ale"

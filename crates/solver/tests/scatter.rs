@@ -14,11 +14,15 @@ fn root() -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// The dam break at dx = 0.025 with a preset, run 30 steps from rest.
-fn developed(preset: &str) -> Sim {
+/// The dam break at dx = 0.025 with a preset, run 30 steps from rest; `viscous`
+/// gives the fluid a laminar viscosity.
+fn developed(preset: &str, viscous: bool) -> Sim {
     let text = std::fs::read_to_string(root().join("validation/dambreak/scene.ron")).unwrap();
-    let (scene, _) =
-        sph_scene::parse_scene("dambreak", &text, &[("dx".into(), "0.025".into())]).unwrap();
+    let mut set = vec![("dx".to_string(), "0.025".to_string())];
+    if viscous {
+        set.push(("fluid.viscosity".into(), "1e-3".into()));
+    }
+    let (scene, _) = sph_scene::parse_scene("dambreak", &text, &set).unwrap();
     let file = root().join(format!("schemes/{preset}.ron"));
     let text = std::fs::read_to_string(&file).unwrap();
     let (scheme, _) = sph_scene::parse_scheme(preset, &text, &[]).unwrap();
@@ -88,14 +92,24 @@ fn worst(a: &[RatePair<D2>], b: &[RatePair<D2>], kind: &[Kind]) -> f64 {
 
 #[test]
 fn each_pair_once_gives_the_gathered_rates() {
-    for preset in [
-        "molteni",
-        "delta-plus-consistent",
-        "edac",
-        "delta-ale",
-        "riemann-pvrs",
+    // Between them the presets exercise every term's own `pair_both`: the
+    // artificial and δ-SPH viscosities, the pairwise diffusions, the consistent
+    // ALE terms (with and without the mass equation), the EDAC pressure, the
+    // Riemann fluxes (first order; MUSCL with the low-dissipation limiter), XSPH,
+    // the acoustic damper, δ-LES and (viscous) the Morris viscosity.
+    for (preset, viscous) in [
+        ("molteni", false),
+        ("delta-plus-consistent", false),
+        ("edac", false),
+        ("delta-ale", false),
+        ("riemann-pvrs", false),
+        ("riemann-low-dissipation", false),
+        ("xsph", false),
+        ("delta-plus-acoustic-damper", false),
+        ("delta-les", false),
+        ("delta-sph", true),
     ] {
-        let mut sim = developed(preset);
+        let mut sim = developed(preset, viscous);
         for mode in [EvalMode::Combined, EvalMode::Split, EvalMode::StandardOnly] {
             // One thread: serial; three: in parallel parts.
             for (threads, parts) in [(1, 1), (3, 2)] {

@@ -22,15 +22,36 @@ pub struct MorrisViscosity {
     pub k_nu: f64,
 }
 
+impl MorrisViscosity {
+    /// (μ_i + μ_j)/(ρ_i ρ_j) · (r_ij·∇_iW_ij)/(|r_ij|² + η²) with μ = ρν, symmetric in the pair.
+    #[inline(always)]
+    fn factor<D: Dim>(&self, f: &Fields<'_, D>, g: &PairGeom<D>) -> f64 {
+        let (i, j) = (g.i, g.j);
+        let mu = self.nu * (f.rho[i] + f.rho[j]) / (f.rho[i] * f.rho[j]);
+        mu * g.r_ij.dot(g.grad_w) / (g.r2 + eta2(self.h))
+    }
+}
+
 impl<D: Dim> Term<D> for MorrisViscosity {
     #[inline(always)]
     fn pair(&self, f: &Fields<'_, D>, g: &PairGeom<D>, acc: &mut Rates<D>) {
         let (i, j) = (g.i, g.j);
-        let u_ij = f.u_visc[i] - f.u_visc[j];
-        // (μ_i + μ_j)/(ρ_i ρ_j) with μ = ρν.
-        let mu = self.nu * (f.rho[i] + f.rho[j]) / (f.rho[i] * f.rho[j]);
-        let s = f.m[j] * mu * g.r_ij.dot(g.grad_w) / (g.r2 + eta2(self.h));
-        acc.du += u_ij * s;
+        acc.du += (f.u_visc[i] - f.u_visc[j]) * (f.m[j] * self.factor(f, g));
+    }
+    // u_ji = −u_ij and r_ji·∇_jW_ji = r_ij·∇_iW_ij: one factor for both sides.
+    #[inline(always)]
+    fn pair_both(
+        &self,
+        f: &Fields<'_, D>,
+        g: &PairGeom<D>,
+        _gs: &PairGeom<D>,
+        acc_i: &mut Rates<D>,
+        acc_j: &mut Rates<D>,
+    ) {
+        let (i, j) = (g.i, g.j);
+        let u_ij = (f.u_visc[i] - f.u_visc[j]) * self.factor(f, g);
+        acc_i.du += u_ij * f.m[j];
+        acc_j.du -= u_ij * f.m[i];
     }
     fn dt_bound(&self) -> Option<f64> {
         (self.nu > 0.0).then(|| self.k_nu * self.h * self.h / self.nu)
