@@ -1,5 +1,6 @@
 //! The cell grid, the counting sort and neighbour enumeration.
 
+use crate::verlet::ListPart;
 use rayon::prelude::*;
 use sph_core::{Dim, Vector};
 
@@ -175,6 +176,10 @@ pub struct CellList<D: Dim> {
     pub(crate) allow_compact: bool,
     /// Largest |j − i| of the current Verlet list.
     pub(crate) max_offset: usize,
+    /// Layout of the next single-sweep build (`crate::verlet`), from the last build.
+    pub(crate) list_parts: Vec<ListPart>,
+    /// Sweeps of the cells the last list build took (1, or 2 when it counted first).
+    pub(crate) list_sweeps: u32,
     /// Periodic shift per code (code = Σ_a 3^a (s_a + 1), s_a ∈ {−1, 0, 1}).
     pub(crate) shifts: [D::V; 27],
     pub(crate) list_valid: bool,
@@ -200,6 +205,8 @@ impl<D: Dim> CellList<D> {
             compact: false,
             allow_compact: true,
             max_offset: 0,
+            list_parts: Vec::new(),
+            list_sweeps: 0,
             shifts: [D::V::ZERO; 27],
             list_valid: false,
         }

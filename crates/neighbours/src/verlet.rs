@@ -137,6 +137,13 @@ impl<D: Dim> CellList<D> {
     /// Builds the Verlet list (neighbours within radius + skin) from the cells, in
     /// parallel; reuses its buffers. Call after [`CellList::build`] or
     /// [`CellList::reordered`] with the same positions.
+    ///
+    /// One sweep of the cells when the layout of the last build still fits: the
+    /// particles are cut into parts (balanced by list entries at the last build),
+    /// each part writes its entries into a region with 1/16 headroom over its last
+    /// count, and the regions are then closed up. A part that outgrows its region,
+    /// a change of the particle count or of the entry kind falls back to counting
+    /// first and filling in a second sweep.
     pub fn build_list(&mut self, x: &[D::V]) {
         let n = x.len();
         let reach = self.radius + self.skin;
@@ -151,62 +158,137 @@ impl<D: Dim> CellList<D> {
                 self.shifts[code] = s;
             }
         }
-        // Count the entries of each particle into list_start[i + 1] (no separate
-        // count array) and find the largest |j − i|; a prefix sum then turns the
-        // counts into starts.
+        // Each particle's count goes into list_start[i + 1] (no separate count
+        // array); a prefix sum then turns the counts into starts.
         let mut start = std::mem::take(&mut self.list_start);
         start.resize(n + 1, 0);
         start[0] = 0;
-        let max_offset = {
-            let this = &*self;
-            start[1..]
-                .par_iter_mut()
-                .enumerate()
-                .with_min_len(256)
-                .map(|(i, c)| {
-                    let (mut k, mut far) = (0u32, 0usize);
-                    this.visit(x, x[i], this.cell_coords(i), i, reach, |j, _, _, _| {
-                        k += 1;
-                        far = far.max(j.abs_diff(i));
-                    });
-                    *c = k;
-                    far
-                })
-                .max()
-                .unwrap_or(0)
+        let mut shift = std::mem::take(&mut self.list_shift);
+        let mut list = std::mem::take(&mut self.list);
+        let mut list16 = std::mem::take(&mut self.list16);
+        let mut parts = std::mem::take(&mut self.list_parts);
+        let fits = parts.last().is_some_and(|p| p.end == n);
+        let try_compact = self.compact && self.allow_compact;
+        let single = fits.then(|| {
+            let cap = parts.last().map_or(0, |p| p.base + p.cap);
+            if periodic {
+                size_for(&mut shift, cap);
+            }
+            let far = if try_compact {
+                size_for(&mut list16, cap);
+                fill_parts(
+                    self,
+                    x,
+                    reach,
+                    &mut parts,
+                    &mut list16,
+                    &mut shift,
+                    &mut start[1..],
+                )
+            } else {
+                size_for(&mut list, cap);
+                fill_parts(
+                    self,
+                    x,
+                    reach,
+                    &mut parts,
+                    &mut list,
+                    &mut shift,
+                    &mut start[1..],
+                )
+            };
+            let overflow = parts.iter().any(|p| p.used > p.cap);
+            let compact = self.allow_compact && far <= i16::MAX as usize;
+            (far, !overflow && compact == try_compact)
+        });
+        let max_offset = match single {
+            Some((far, _)) => far,
+            None => {
+                let this = &*self;
+                start[1..]
+                    .par_iter_mut()
+                    .enumerate()
+                    .with_min_len(256)
+                    .map(|(i, c)| {
+                        let (mut k, mut far) = (0u32, 0usize);
+                        this.visit(x, x[i], this.cell_coords(i), i, reach, |j, _, _, _| {
+                            k += 1;
+                            far = far.max(j.abs_diff(i));
+                        });
+                        *c = k;
+                        far
+                    })
+                    .max()
+                    .unwrap_or(0)
+            }
         };
         for i in 1..=n {
             start[i] += start[i - 1];
         }
-        let acc = start[n];
-        self.list_start = start;
-        let need = acc as usize;
-        if periodic {
-            size_for(&mut self.list_shift, need);
-        } else {
-            self.list_shift.clear();
-        }
+        let need = start[n] as usize;
         let compact = self.allow_compact && max_offset <= i16::MAX as usize;
-        // The other storage is released when the kind changes (rare: a large
-        // set, or a wrap-around pair, crossing the 16-bit range).
-        let mut shift = std::mem::take(&mut self.list_shift);
-        if compact {
-            self.list = Vec::new();
-            let mut list = std::mem::take(&mut self.list16);
-            size_for(&mut list, need);
-            fill(self, x, reach, 0, n, &mut list, &mut shift);
-            self.list16 = list;
+        if let Some((_, true)) = single {
+            // Close up the regions, left to right (every part moves left or stays).
+            let mut dest = 0;
+            for p in parts.iter() {
+                let src = p.base..p.base + p.used;
+                if compact {
+                    list16.copy_within(src.clone(), dest);
+                } else {
+                    list.copy_within(src.clone(), dest);
+                }
+                if periodic {
+                    shift.copy_within(src, dest);
+                }
+                dest += p.used;
+            }
+            debug_assert_eq!(dest, need);
         } else {
-            self.list16 = Vec::new();
-            let mut list = std::mem::take(&mut self.list);
-            size_for(&mut list, need);
-            fill(self, x, reach, 0, n, &mut list, &mut shift);
-            self.list = list;
+            self.list_start = start;
+            if periodic {
+                size_for(&mut shift, need);
+            }
+            if compact {
+                size_for(&mut list16, need);
+                fill(self, x, reach, 0, n, &mut list16, &mut shift);
+            } else {
+                size_for(&mut list, need);
+                fill(self, x, reach, 0, n, &mut list, &mut shift);
+            }
+            start = std::mem::take(&mut self.list_start);
         }
+        if !periodic {
+            shift.clear();
+        }
+        // The other storage is released when the kind changes (rare: a large set,
+        // or a wrap-around pair, crossing the 16-bit range).
+        if compact {
+            list = Vec::new();
+        } else {
+            list16 = Vec::new();
+        }
+        plan_parts(&start, &mut parts);
+        self.list_start = start;
+        self.list = list;
+        self.list16 = list16;
+        self.list_shift = shift;
+        self.list_parts = parts;
+        self.list_sweeps = if matches!(single, Some((_, true))) {
+            1
+        } else {
+            2
+        };
         self.compact = compact;
         self.max_offset = max_offset;
-        self.list_shift = shift;
         self.list_valid = true;
+    }
+
+    /// Sweeps of the cells the last [`CellList::build_list`] took: 1 when the
+    /// entries went straight into the layout of the build before, 2 otherwise (the
+    /// first build, a changed particle count, a part that outgrew its region, a
+    /// change of entry kind: the counts of a first sweep, then a second that fills).
+    pub fn list_build_sweeps(&self) -> u32 {
+        self.list_sweeps
     }
 
     /// Whether `pred(j)` holds for some Verlet-list entry j of particle i (every
@@ -271,4 +353,110 @@ fn fill<D: Dim, E: Entry>(
         || fill(cl, x, reach, lo, mid, l1, s1),
         || fill(cl, x, reach, mid, hi, l2, s2),
     );
+}
+
+/// A range of particles of the single-sweep list build and its region of the
+/// entry buffer.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct ListPart {
+    /// First particle.
+    first: usize,
+    /// One past the last particle.
+    pub(crate) end: usize,
+    /// First entry of the region.
+    base: usize,
+    /// Entries the region holds.
+    cap: usize,
+    /// Entries the part found at the last sweep (more than `cap` when it outgrew
+    /// its region).
+    used: usize,
+}
+
+/// Parts of at least this many particles, at most [`MAX_PARTS`] of them.
+const MIN_PART: usize = 1024;
+const MAX_PARTS: usize = 32;
+
+/// Cuts the particles of the list `start` into parts balanced by entries, each
+/// with a region of 1/16 headroom over its current count.
+fn plan_parts(start: &[u32], parts: &mut Vec<ListPart>) {
+    let n = start.len() - 1;
+    let total = start[n] as usize;
+    let count = (n / MIN_PART).clamp(1, MAX_PARTS);
+    parts.clear();
+    let (mut first, mut base) = (0usize, 0usize);
+    for k in 1..=count {
+        if first >= n {
+            break;
+        }
+        let end = if k == count {
+            n
+        } else {
+            let target = (total * k / count) as u32;
+            start[..n]
+                .partition_point(|&s| s < target)
+                .clamp(first + 1, n)
+        };
+        let used = (start[end] - start[first]) as usize;
+        let cap = used + used / 16 + 64;
+        parts.push(ListPart {
+            first,
+            end,
+            base,
+            cap,
+            used,
+        });
+        base += cap;
+        first = end;
+    }
+}
+
+/// One sweep over the parts: each writes its particles' entries into its region
+/// (as far as the region holds them), their counts into `counts` (particle i at
+/// `counts[i − parts[0].first]`) and its entry count into `used`; returns the
+/// largest |j − i|. `list` and `shift` start at `parts[0].base`.
+fn fill_parts<D: Dim, E: Entry>(
+    cl: &CellList<D>,
+    x: &[D::V],
+    reach: f64,
+    parts: &mut [ListPart],
+    list: &mut [E],
+    shift: &mut [u8],
+    counts: &mut [u32],
+) -> usize {
+    if let [p] = parts {
+        let (cap, mut k, mut far) = (p.cap, 0usize, 0usize);
+        for i in p.first..p.end {
+            let mut c = 0u32;
+            cl.visit(x, x[i], cl.cell_coords(i), i, reach, |j, _, _, code| {
+                if k < cap {
+                    list[k] = E::encode(i, j);
+                    if !shift.is_empty() {
+                        shift[k] = code;
+                    }
+                }
+                k += 1;
+                c += 1;
+                far = far.max(j.abs_diff(i));
+            });
+            counts[i - p.first] = c;
+        }
+        p.used = k;
+        return far;
+    }
+    let mid = parts.len() / 2;
+    let split = parts[mid].base - parts[0].base;
+    let at = parts[mid].first - parts[0].first;
+    let (p1, p2) = parts.split_at_mut(mid);
+    let (l1, l2) = list.split_at_mut(split);
+    let (c1, c2) = counts.split_at_mut(at);
+    let (s1, s2) = if shift.is_empty() {
+        (&mut [][..], &mut [][..])
+    } else {
+        shift.split_at_mut(split)
+    };
+    let (a, b) = rayon::join(
+        || fill_parts(cl, x, reach, p1, l1, s1, c1),
+        || fill_parts(cl, x, reach, p2, l2, s2, c2),
+    );
+    a.max(b)
 }

@@ -66,9 +66,13 @@ fn check<D: Dim>(pts: Vec<[f64; 3]>, periodic: [bool; 3], skin: f64) {
 }
 
 fn points(n: usize) -> impl Strategy<Value = Vec<[f64; 3]>> {
+    points_in(1..n)
+}
+
+fn points_in(count: std::ops::Range<usize>) -> impl Strategy<Value = Vec<[f64; 3]>> {
     prop::collection::vec(
         (0.0f64..1.0, 0.0f64..0.8, 0.0f64..0.6).prop_map(|(a, b, c)| [a, b, c]),
-        1..n,
+        count,
     )
 }
 
@@ -187,5 +191,77 @@ fn far_indices_fall_back_to_the_wide_list() {
     for ((j, r), (k, s)) in found.iter().zip(expect) {
         assert_eq!(*j, k);
         assert!((r - s).abs() < 1e-12);
+    }
+}
+
+/// The neighbours of every particle through the current list, sorted.
+fn list_pairs<D: Dim>(cl: &CellList<D>, x: &[D::V]) -> Vec<Vec<(usize, D::V)>> {
+    (0..x.len())
+        .map(|i| {
+            let mut v = Vec::new();
+            cl.for_each_neighbour(x, i, |j, r, _| v.push((j, r)));
+            v.sort_by_key(|p| p.0);
+            v
+        })
+        .collect()
+}
+
+/// Rebuilds of the list in one sweep (into the layout of the build before) give
+/// the pairs of the cells, and the list falls back to counting first when a
+/// part outgrows its region, the entry kind changes or the particle count does.
+fn check_rebuilds<D: Dim>(mut pts: Vec<[f64; 3]>, periodic: [bool; 3]) {
+    let (radius, skin) = (0.05, 0.01);
+    let g = Grid::new(D::N, [0.0; 3], [1.0, 0.8, 0.6], periodic, radius + skin).unwrap();
+    let mut cl = CellList::<D>::new(g, radius, skin);
+    let compare = |cl: &mut CellList<D>, pts: &[[f64; 3]], sweeps: u32, what: &str| {
+        let x: Vec<D::V> = pts.iter().map(|p| D::from_slice(p)).collect();
+        cl.build(&x);
+        let from_cells = list_pairs(cl, &x);
+        cl.build_list(&x);
+        assert_eq!(cl.list_build_sweeps(), sweeps, "{what}");
+        let from_list = list_pairs(cl, &x);
+        for (i, (a, b)) in from_list.iter().zip(&from_cells).enumerate() {
+            assert_eq!(a.len(), b.len(), "{what}: particle {i}");
+            for ((j, r), (k, s)) in a.iter().zip(b) {
+                assert_eq!(j, k, "{what}: particle {i}");
+                assert!((*r - *s).norm2() < 1e-24, "{what}: particle {i}, {j}");
+            }
+        }
+    };
+    compare(&mut cl, &pts, 2, "first build");
+    // Small motions: the counts stay within the regions' headroom.
+    for (k, p) in pts.iter_mut().enumerate() {
+        p[0] = (p[0] + 1e-4 * ((k % 7) as f64 - 3.0)).clamp(0.0, 0.999);
+    }
+    compare(&mut cl, &pts, 1, "small motion");
+    compare(&mut cl, &pts, 1, "same positions");
+    // Every particle into the left half: the counts double.
+    for p in pts.iter_mut() {
+        p[0] *= 0.5;
+    }
+    compare(&mut cl, &pts, 2, "compressed");
+    compare(&mut cl, &pts, 1, "compressed again");
+    cl.set_compact_list(false);
+    // Compact to wide entries: the single sweep writes the wide kind at once.
+    compare(&mut cl, &pts, 1, "wide entries");
+    compare(&mut cl, &pts, 1, "wide entries again");
+    assert!(!cl.list_is_compact());
+    // Wide to compact: the sweep wrote wide entries, so the fill is redone.
+    cl.set_compact_list(true);
+    compare(&mut cl, &pts, 2, "compact entries");
+    assert!(cl.list_is_compact());
+    pts.truncate(pts.len() - 10);
+    compare(&mut cl, &pts, 2, "fewer particles");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(6))]
+    #[test]
+    fn one_sweep_rebuilds_equal_cells_2d(pts in points_in(3000..5000), px in any::<bool>(), py in any::<bool>()) {
+        check_rebuilds::<D2>(pts, [px, py, false]);
+    }
+    #[test]
+    fn one_sweep_rebuilds_equal_cells_3d(pts in points_in(3000..5000), pz in any::<bool>()) {
+        check_rebuilds::<D3>(pts, [false, false, pz]);
     }
 }
