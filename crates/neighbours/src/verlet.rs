@@ -8,7 +8,6 @@
 //! absolute indices.
 
 use crate::CellList;
-use rayon::prelude::*;
 use sph_core::{Dim, Vector};
 
 /// One stored neighbour of particle i.
@@ -142,8 +141,9 @@ impl<D: Dim> CellList<D> {
     /// particles are cut into parts (balanced by list entries at the last build),
     /// each part writes its entries into a region with 1/16 headroom over its last
     /// count, and the regions are then closed up. A part that outgrows its region,
-    /// a change of the particle count or of the entry kind falls back to counting
-    /// first and filling in a second sweep.
+    /// a change of the entry kind, or a changed particle count (then the regions
+    /// have no room and the sweep only counts) fall back to a second sweep that
+    /// fills from the counts of the first.
     pub fn build_list(&mut self, x: &[D::V]) {
         let n = x.len();
         let reach = self.radius + self.skin;
@@ -167,67 +167,46 @@ impl<D: Dim> CellList<D> {
         let mut list = std::mem::take(&mut self.list);
         let mut list16 = std::mem::take(&mut self.list16);
         let mut parts = std::mem::take(&mut self.list_parts);
-        let fits = parts.last().is_some_and(|p| p.end == n);
+        if parts.last().is_none_or(|p| p.end != n) {
+            // No layout from the build before: regions of no room, so that the
+            // sweep only counts.
+            empty_parts(n, &mut parts);
+        }
         let try_compact = self.compact && self.allow_compact;
-        let single = fits.then(|| {
-            let cap = parts.last().map_or(0, |p| p.base + p.cap);
-            if periodic {
-                size_for(&mut shift, cap);
-            }
-            let far = if try_compact {
-                size_for(&mut list16, cap);
-                fill_parts(
-                    self,
-                    x,
-                    reach,
-                    &mut parts,
-                    &mut list16,
-                    &mut shift,
-                    &mut start[1..],
-                )
-            } else {
-                size_for(&mut list, cap);
-                fill_parts(
-                    self,
-                    x,
-                    reach,
-                    &mut parts,
-                    &mut list,
-                    &mut shift,
-                    &mut start[1..],
-                )
-            };
-            let overflow = parts.iter().any(|p| p.used > p.cap);
-            let compact = self.allow_compact && far <= i16::MAX as usize;
-            (far, !overflow && compact == try_compact)
-        });
-        let max_offset = match single {
-            Some((far, _)) => far,
-            None => {
-                let this = &*self;
-                start[1..]
-                    .par_iter_mut()
-                    .enumerate()
-                    .with_min_len(256)
-                    .map(|(i, c)| {
-                        let (mut k, mut far) = (0u32, 0usize);
-                        this.visit(x, x[i], this.cell_coords(i), i, reach, |j, _, _, _| {
-                            k += 1;
-                            far = far.max(j.abs_diff(i));
-                        });
-                        *c = k;
-                        far
-                    })
-                    .max()
-                    .unwrap_or(0)
-            }
+        let cap = parts.last().map_or(0, |p| p.base + p.cap);
+        if periodic {
+            size_for(&mut shift, cap);
+        }
+        let max_offset = if try_compact {
+            size_for(&mut list16, cap);
+            fill_parts(
+                self,
+                x,
+                reach,
+                &mut parts,
+                &mut list16,
+                &mut shift,
+                &mut start[1..],
+            )
+        } else {
+            size_for(&mut list, cap);
+            fill_parts(
+                self,
+                x,
+                reach,
+                &mut parts,
+                &mut list,
+                &mut shift,
+                &mut start[1..],
+            )
         };
+        let compact = self.allow_compact && max_offset <= i16::MAX as usize;
+        let one_sweep = compact == try_compact && parts.iter().all(|p| p.used <= p.cap);
         for i in 1..=n {
             start[i] += start[i - 1];
         }
         let need = start[n] as usize;
-        let compact = self.allow_compact && max_offset <= i16::MAX as usize;
-        if let Some((_, true)) = single {
+        if one_sweep {
             // Close up the regions, left to right (every part moves left or stays).
             let mut dest = 0;
             for p in parts.iter() {
@@ -273,11 +252,7 @@ impl<D: Dim> CellList<D> {
         self.list16 = list16;
         self.list_shift = shift;
         self.list_parts = parts;
-        self.list_sweeps = if matches!(single, Some((_, true))) {
-            1
-        } else {
-            2
-        };
+        self.list_sweeps = if one_sweep { 1 } else { 2 };
         self.compact = compact;
         self.max_offset = max_offset;
         self.list_valid = true;
@@ -410,6 +385,19 @@ fn plan_parts(start: &[u32], parts: &mut Vec<ListPart>) {
     }
 }
 
+/// Parts of about equal particle counts with regions of no room, for a build with
+/// no layout from the build before.
+fn empty_parts(n: usize, parts: &mut Vec<ListPart>) {
+    let count = (n / MIN_PART).clamp(1, MAX_PARTS);
+    parts.clear();
+    parts.extend((0..count).map(|k| ListPart {
+        first: n * k / count,
+        end: n * (k + 1) / count,
+        ..ListPart::default()
+    }));
+    parts.retain(|p| p.end > p.first);
+}
+
 /// One sweep over the parts: each writes its particles' entries into its region
 /// (as far as the region holds them), their counts into `counts` (particle i at
 /// `counts[i − parts[0].first]`) and its entry count into `used`; returns the
@@ -423,6 +411,9 @@ fn fill_parts<D: Dim, E: Entry>(
     shift: &mut [u8],
     counts: &mut [u32],
 ) -> usize {
+    if parts.is_empty() {
+        return 0;
+    }
     if let [p] = parts {
         let (cap, mut k, mut far) = (p.cap, 0usize, 0usize);
         for i in p.first..p.end {
