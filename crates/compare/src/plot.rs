@@ -262,7 +262,15 @@ pub fn accuracy_vs_cost(
         .map_err(err)?
         .label("Pareto front")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED.stroke_width(3)));
-    for p in pts {
+    // Every marker is an obstacle for every label; labels are placed in turn.
+    let px: Vec<(i32, i32)> = pts.iter().map(|p| chart.backend_coord(&tr(p))).collect();
+    let mut taken: Vec<Rect> = px
+        .iter()
+        .map(|&(x, y)| (x - 8, y - 8, x + 8, y + 8))
+        .collect();
+    let (xr, yr) = chart.plotting_area().get_pixel_range();
+    let area = (xr.start, yr.start, xr.end, yr.end);
+    for (p, &at) in pts.iter().zip(&px) {
         let (x, y) = tr(p);
         let c = if p.front { RED } else { RGBColor(60, 60, 160) };
         let style = c.filled();
@@ -273,7 +281,19 @@ pub fn accuracy_vs_cost(
         }
         .map_err(err)?;
         let font = ("sans-serif", 14).into_font().color(&c);
-        let text = EmptyElement::at((x, y)) + Text::new(p.label.clone(), (9, -7), font);
+        let size = root.estimate_text_size(&p.label, &font).unwrap_or((0, 0));
+        let (w, h) = (size.0 as i32, size.1 as i32);
+        let off = place_label(at, (w, h), area, &mut taken);
+        // A label moved off its marker's level gets a leader line to its near end.
+        let end = (if off.0 > 0 { off.0 } else { off.0 + w }, off.1 + h / 2);
+        let lead = if off.1.abs() > h {
+            vec![(0, 0), end]
+        } else {
+            vec![]
+        };
+        let text = EmptyElement::at((x, y))
+            + PathElement::new(lead, c.mix(0.5))
+            + Text::new(p.label.clone(), off, font);
         chart.draw_series(std::iter::once(text)).map_err(err)?;
     }
     chart
@@ -285,6 +305,43 @@ pub fn accuracy_vs_cost(
         .draw()
         .map_err(err)?;
     root.present().map_err(err)
+}
+
+/// A box in pixels: (left, top, right, bottom).
+type Rect = (i32, i32, i32, i32);
+
+/// Area in pixels shared by two boxes.
+fn overlap(a: Rect, b: Rect) -> i64 {
+    let w = (a.2.min(b.2) - a.0.max(b.0)).max(0) as i64;
+    let h = (a.3.min(b.3) - a.1.max(b.1)).max(0) as i64;
+    w * h
+}
+
+/// Offset of a label of `size` (w, h) beside the marker at `at`: the first of
+/// the positions right and left of it, level with it, then a row up, a row down,
+/// … (three rows each way), that lies inside `area` and overlaps no box in
+/// `taken`, else the one that overlaps least (the part outside `area` counted
+/// as overlap); its box is added to `taken`.
+fn place_label(at: (i32, i32), size: (i32, i32), area: Rect, taken: &mut Vec<Rect>) -> (i32, i32) {
+    let (w, h) = size;
+    let mut best = ((9, -h / 2), i64::MAX);
+    'rows: for k in [0, -1, 1, -2, 2, -3, 3] {
+        let dy = -h / 2 + k * (h + 2);
+        for dx in [9, -9 - w] {
+            let r = (at.0 + dx, at.1 + dy, at.0 + dx + w, at.1 + dy + h);
+            let outside = (w * h) as i64 - overlap(r, area);
+            let o: i64 = outside + taken.iter().map(|&t| overlap(r, t)).sum::<i64>();
+            if o < best.1 {
+                best = ((dx, dy), o);
+                if o == 0 {
+                    break 'rows;
+                }
+            }
+        }
+    }
+    let (dx, dy) = best.0;
+    taken.push((at.0 + dx, at.1 + dy, at.0 + dx + w, at.1 + dy + h));
+    best.0
 }
 
 /// One panel of the stability map: rows are schemes, columns the swept values,
@@ -362,4 +419,49 @@ pub fn stability_map(path: &Path, title: &str, panels: &[MapPanel]) -> Result<()
         x += p.columns.len() as i32 * cell_w + gap;
     }
     root.present().map_err(err)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn labels_of_crowded_markers_do_not_overlap() {
+        // Five markers within a few pixels of each other, as close runs are.
+        let at = [(100, 100), (102, 101), (104, 99), (100, 103), (101, 100)];
+        let mut taken: Vec<Rect> = at
+            .iter()
+            .map(|&(x, y)| (x - 8, y - 8, x + 8, y + 8))
+            .collect();
+        let markers = taken.len();
+        for &a in &at {
+            place_label(a, (90, 14), AREA, &mut taken);
+        }
+        let labels = &taken[markers..];
+        for (k, &a) in labels.iter().enumerate() {
+            for &m in &taken[..markers] {
+                assert_eq!(overlap(a, m), 0, "label {k} covers a marker");
+            }
+            for &b in &labels[k + 1..] {
+                assert_eq!(overlap(a, b), 0, "label {k} overlaps a later one");
+            }
+        }
+    }
+
+    #[test]
+    fn a_lone_marker_keeps_its_label_on_the_right() {
+        let mut taken = vec![(92, 92, 108, 108)];
+        assert_eq!(place_label((100, 100), (60, 14), AREA, &mut taken), (9, -7));
+    }
+
+    const AREA: Rect = (0, 0, 400, 400);
+
+    #[test]
+    fn a_label_at_the_right_edge_goes_left() {
+        let mut taken = vec![(382, 92, 398, 108)];
+        assert_eq!(
+            place_label((390, 100), (60, 14), AREA, &mut taken),
+            (-69, -7)
+        );
+    }
 }
