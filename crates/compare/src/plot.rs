@@ -264,10 +264,7 @@ pub fn accuracy_vs_cost(
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED.stroke_width(3)));
     // Every marker is an obstacle for every label; labels are placed in turn.
     let px: Vec<(i32, i32)> = pts.iter().map(|p| chart.backend_coord(&tr(p))).collect();
-    let mut taken: Vec<Rect> = px
-        .iter()
-        .map(|&(x, y)| (x - 8, y - 8, x + 8, y + 8))
-        .collect();
+    let mut taken: Vec<Rect> = px.iter().map(|&at| marker_box(at)).collect();
     let (xr, yr) = chart.plotting_area().get_pixel_range();
     let area = (xr.start, yr.start, xr.end, yr.end);
     for (p, &at) in pts.iter().zip(&px) {
@@ -286,7 +283,7 @@ pub fn accuracy_vs_cost(
         let off = place_label(at, (w, h), area, &mut taken);
         // A label moved off its marker's level gets a leader line to its near end.
         let end = (if off.0 > 0 { off.0 } else { off.0 + w }, off.1 + h / 2);
-        let lead = if off.1.abs() > h {
+        let lead = if off.1 != -h / 2 {
             vec![(0, 0), end]
         } else {
             vec![]
@@ -309,6 +306,11 @@ pub fn accuracy_vs_cost(
 
 /// A box in pixels: (left, top, right, bottom).
 type Rect = (i32, i32, i32, i32);
+
+/// The box a marker of the accuracy-versus-cost plot covers, centred at `at`.
+fn marker_box(at: (i32, i32)) -> Rect {
+    (at.0 - 8, at.1 - 8, at.0 + 8, at.1 + 8)
+}
 
 /// Area in pixels shared by two boxes.
 fn overlap(a: Rect, b: Rect) -> i64 {
@@ -429,10 +431,7 @@ mod tests {
     fn labels_of_crowded_markers_do_not_overlap() {
         // Five markers within a few pixels of each other, as close runs are.
         let at = [(100, 100), (102, 101), (104, 99), (100, 103), (101, 100)];
-        let mut taken: Vec<Rect> = at
-            .iter()
-            .map(|&(x, y)| (x - 8, y - 8, x + 8, y + 8))
-            .collect();
+        let mut taken: Vec<Rect> = at.iter().map(|&a| marker_box(a)).collect();
         let markers = taken.len();
         for &a in &at {
             place_label(a, (90, 14), AREA, &mut taken);
@@ -450,7 +449,7 @@ mod tests {
 
     #[test]
     fn a_lone_marker_keeps_its_label_on_the_right() {
-        let mut taken = vec![(92, 92, 108, 108)];
+        let mut taken = vec![marker_box((100, 100))];
         assert_eq!(place_label((100, 100), (60, 14), AREA, &mut taken), (9, -7));
     }
 
@@ -458,7 +457,7 @@ mod tests {
 
     #[test]
     fn a_label_at_the_right_edge_goes_left() {
-        let mut taken = vec![(382, 92, 398, 108)];
+        let mut taken = vec![marker_box((390, 100))];
         assert_eq!(
             place_label((390, 100), (60, 14), AREA, &mut taken),
             (-69, -7)
