@@ -75,6 +75,10 @@ pub struct Aux<D: Dim> {
     pub delta_u: Vec<D::V>,
     /// Free-surface flag per particle.
     pub free_surface: Vec<bool>,
+    /// Free-surface region flag per particle: a free-surface particle or one with
+    /// a free-surface particle among its fluid neighbours (filled by the shifting
+    /// pass).
+    pub surface_region: Vec<bool>,
     /// Eddy viscosity ν_t per particle (LES models).
     pub nu_t: Vec<f64>,
 }
@@ -93,6 +97,7 @@ impl<D: Dim> Aux<D> {
         retain_mask(&mut self.div_u, keep);
         retain_mask(&mut self.delta_u, keep);
         retain_mask(&mut self.free_surface, keep);
+        retain_mask(&mut self.surface_region, keep);
         retain_mask(&mut self.nu_t, keep);
     }
 }
@@ -237,6 +242,9 @@ impl Needs {
     /// pre-pass uses L_i for the gradients and λ_i without storing it unless a
     /// term asks.
     pub const L_MATRIX: Needs = Needs(128 | 1);
+    /// The free-surface region flags [`Aux::surface_region`] (implies the
+    /// free-surface detection).
+    pub const SURFACE_REGION: Needs = Needs(256 | 16 | 1);
     /// Union.
     pub const fn union(self, o: Needs) -> Needs {
         Needs(self.0 | o.0)

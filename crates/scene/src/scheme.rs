@@ -46,6 +46,11 @@ pub struct SchemeSpec {
     /// `sph_terms::PressureGradient`).
     #[serde(default = "default_true")]
     pub wall_suction: bool,
+    /// The tensile instability control of δ⁺-SPH (Sun et al. 2017): in the bulk
+    /// (outside the free-surface region) a particle with p_i < 0 enters its
+    /// pressure sum with |p_i| (default false; see `sph_terms::tensile_control`).
+    #[serde(default)]
+    pub tensile_control: bool,
     /// Monaghan–Gingold artificial viscosity (off when absent).
     #[serde(default)]
     pub artificial_viscosity: Option<ArtificialViscositySpec>,

@@ -12,6 +12,9 @@
 //!   aperture 90° from x_i capped by the disc of radius h around T; otherwise it
 //!   is a free-surface particle.
 //!
+//! The free-surface region is every free-surface particle and every fluid
+//! particle with one among its fluid neighbours ([`SurfaceRegion`]).
+//!
 //! Here h is half the kernel support (the convention of the paper, whose kernels
 //! reach 2h). Wall neighbours count as fluid: a particle against a wall is not at
 //! the free surface.
@@ -112,5 +115,28 @@ impl<D: Dim> PairPass<D> for FreeSurfacePass {
     }
     fn finish(&self, _f: &Fields<'_, D>, _i: usize, acc: ScanAcc<D>, out: &mut bool) {
         *out = !acc.covered;
+    }
+}
+
+/// The free-surface region: a fluid particle that is a free-surface particle or
+/// has one among its fluid neighbours (reads the free-surface flags).
+#[derive(Copy, Clone, Debug, Default)]
+pub struct SurfaceRegion;
+
+impl<D: Dim> PairPass<D> for SurfaceRegion {
+    type Acc = bool;
+    type Out = bool;
+    fn active(&self, f: &Fields<'_, D>, i: usize) -> bool {
+        f.is_fluid(i)
+    }
+    fn init(&self, f: &Fields<'_, D>, i: usize) -> bool {
+        f.aux.free_surface[i]
+    }
+    #[inline(always)]
+    fn pair(&self, f: &Fields<'_, D>, g: &PairGeom<D>, acc: &mut bool) {
+        *acc |= f.is_fluid(g.j) && f.aux.free_surface[g.j];
+    }
+    fn finish(&self, _f: &Fields<'_, D>, _i: usize, acc: bool, out: &mut bool) {
+        *out = acc;
     }
 }

@@ -16,5 +16,5 @@ pub mod quasi_lagrangian;
 
 pub use delta_les::{LesDiffusion, LesViscosity};
 pub use delta_plus::{DeltaPlus, DeltaPlusParams, NearWalls};
-pub use free_surface::{unit_normal, FreeSurfaceDetection, FreeSurfacePass};
+pub use free_surface::{unit_normal, FreeSurfaceDetection, FreeSurfacePass, SurfaceRegion};
 pub use quasi_lagrangian::QuasiLagrangian;

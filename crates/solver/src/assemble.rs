@@ -132,6 +132,7 @@ pub fn standard_terms<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> StandardTer
         pressure: PressureGradient {
             form: scheme.pressure_gradient,
             wall_suction: scheme.wall_suction,
+            tensile_control: scheme.tensile_control,
         },
         numerical: mg.or(dsv).or(les),
         laminar,

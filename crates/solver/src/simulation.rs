@@ -9,7 +9,9 @@ use sph_core::{
 use sph_diffusion::{DensityFilter, Mls, Shepard};
 use sph_kernels::Kernel;
 use sph_neighbours::{BuildError, CellList, Grid};
-use sph_shifting::{DeltaPlus, DeltaPlusParams, FreeSurfaceDetection, FreeSurfacePass};
+use sph_shifting::{
+    DeltaPlus, DeltaPlusParams, FreeSurfaceDetection, FreeSurfacePass, SurfaceRegion,
+};
 use sph_terms::{AdamiWall, Renormalisation, RenormalisationOut, WallState};
 use std::time::{Duration, Instant};
 
@@ -162,6 +164,9 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         aux.delta_u = zeros(needs.contains(Needs::DELTA_U));
         if needs.contains(Needs::FREE_SURFACE) {
             aux.free_surface = vec![false; n];
+        }
+        if needs.contains(Needs::SURFACE_REGION) {
+            aux.surface_region = vec![false; n];
         }
         if needs.contains(Needs::GRAD_U) {
             aux.grad_u = vec![Default::default(); n];
@@ -431,9 +436,10 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         self.timers.renormalisation += t0.elapsed();
     }
 
-    /// Free-surface flags (Marrone et al. 2010) and the δ⁺ shifting velocity, after
-    /// the renormalisation pre-pass. Wall entries are cleared: arrays are reordered
-    /// between steps and only fluid entries are written.
+    /// Free-surface flags (Marrone et al. 2010), the free-surface region (for a term
+    /// that reads it) and the δ⁺ shifting velocity, after the renormalisation
+    /// pre-pass. Wall entries are cleared: arrays are reordered between steps and
+    /// only fluid entries are written.
     fn shifting_pass(&mut self, needs: Needs) {
         if !needs.contains(Needs::FREE_SURFACE) {
             return;
@@ -452,6 +458,14 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         self.cells
             .run_pass(&self.kernel, &self.fields(), &self.surface_pass, &mut flags);
         self.aux.free_surface = flags;
+        if needs.contains(Needs::SURFACE_REGION) {
+            let mut region = std::mem::take(&mut self.aux.surface_region);
+            region.clear();
+            region.resize(n, false);
+            self.cells
+                .run_pass(&self.kernel, &self.fields(), &SurfaceRegion, &mut region);
+            self.aux.surface_region = region;
+        }
         if let Some(dp) = self.delta_plus {
             let mut du = std::mem::take(&mut self.aux.delta_u);
             du.clear();

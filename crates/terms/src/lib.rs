@@ -12,6 +12,7 @@ mod gravity;
 mod morris_viscosity;
 mod pressure_gradient;
 mod renormalisation;
+pub mod tensile_control;
 mod velocity_relaxation;
 
 pub use adami_wall::{AdamiWall, WallSlip, WallState};

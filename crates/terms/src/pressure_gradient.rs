@@ -15,10 +15,14 @@
 //! tensile instability at the wall, by which particles enter the wall layers. The
 //! clip removes that force only; it leaves the fluid–fluid pairs (and so the
 //! conservation of the fluid's momentum up to wall forces) untouched.
+//! With `tensile_control` the own-pressure factor of a particle in tension in the
+//! bulk changes sign (`crate::tensile_control`, Sun et al. 2017).
+//!
 //! References: J. J. Monaghan, "Smoothed particle hydrodynamics", Annu. Rev. Astron.
 //! Astrophys. 30 (1992) 543–574; Antuono et al., Comput. Phys. Commun. 181 (2010) 532–549.
 
-use sph_core::{Dim, Fields, PairGeom, Rates, Term, TermInfo};
+use crate::tensile_control::own_pressure;
+use sph_core::{Dim, Fields, Needs, PairGeom, Rates, Term, TermInfo};
 
 /// Which symmetric form.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -39,6 +43,9 @@ pub struct PressureGradient {
     /// Whether a wall may attract fluid (negative pair coefficient); `false` keeps
     /// only the repulsive part of fluid–wall pairs.
     pub wall_suction: bool,
+    /// The tensile instability control of δ⁺-SPH (reads the free-surface region of
+    /// the shifting pre-pass).
+    pub tensile_control: bool,
 }
 
 impl Default for PressureGradient {
@@ -46,17 +53,44 @@ impl Default for PressureGradient {
         PressureGradient {
             form: PressureForm::default(),
             wall_suction: true,
+            tensile_control: false,
+        }
+    }
+}
+
+impl PressureGradient {
+    /// Particle i's own factor in its pair sums (p_i, or p_i/ρ_i² in the symmetric
+    /// form), after the tensile control.
+    #[inline(always)]
+    fn own<D: Dim>(&self, f: &Fields<'_, D>, i: usize, value: f64) -> f64 {
+        if self.tensile_control && value < 0.0 {
+            own_pressure(f, i, value)
+        } else {
+            value
         }
     }
 }
 
 impl<D: Dim> Term<D> for PressureGradient {
+    fn needs(&self) -> Needs {
+        if self.tensile_control {
+            Needs::SURFACE_REGION
+        } else {
+            Needs::NONE
+        }
+    }
+    // The region of a step's first evaluation is held through the stages of RK4
+    // with frozen diffusion, like the shifting velocity: it is not recomputed in
+    // the stages that evaluate only the standard terms.
+    fn needs_standard(&self) -> Needs {
+        Needs::NONE
+    }
     #[inline(always)]
     fn pair(&self, f: &Fields<'_, D>, g: &PairGeom<D>, acc: &mut Rates<D>) {
         let (i, j) = (g.i, g.j);
         let mut c = match self.form {
-            PressureForm::Symmetric => f.m[j] * (f.p_rho2(i) + f.p_rho2(j)),
-            PressureForm::Sum => (f.p[i] + f.p[j]) * f.vol(j) / f.rho[i],
+            PressureForm::Symmetric => f.m[j] * (self.own(f, i, f.p_rho2(i)) + f.p_rho2(j)),
+            PressureForm::Sum => (self.own(f, i, f.p[i]) + f.p[j]) * f.vol(j) / f.rho[i],
         };
         if !self.wall_suction && !f.is_fluid(j) {
             c = c.max(0.0);
@@ -76,12 +110,23 @@ impl<D: Dim> Term<D> for PressureGradient {
         let (i, j) = (g.i, g.j);
         let (ci, cj) = match self.form {
             PressureForm::Symmetric => {
-                let s = f.p_rho2(i) + f.p_rho2(j);
-                (f.m[j] * s, f.m[i] * s)
+                let (a, b) = (f.p_rho2(i), f.p_rho2(j));
+                if self.tensile_control && (a < 0.0 || b < 0.0) {
+                    let (a2, b2) = (self.own(f, i, a), self.own(f, j, b));
+                    (f.m[j] * (a2 + b), f.m[i] * (a + b2))
+                } else {
+                    let s = a + b;
+                    (f.m[j] * s, f.m[i] * s)
+                }
             }
             PressureForm::Sum => {
-                let s = f.p[i] + f.p[j];
-                (s * f.vol(j) / f.rho[i], s * f.vol(i) / f.rho[j])
+                let (a, b) = (f.p[i], f.p[j]);
+                let (si, sj) = if self.tensile_control && (a < 0.0 || b < 0.0) {
+                    (self.own(f, i, a) + b, a + self.own(f, j, b))
+                } else {
+                    (a + b, a + b)
+                };
+                (si * f.vol(j) / f.rho[i], sj * f.vol(i) / f.rho[j])
             }
         };
         acc_i.du -= g.grad_w * ci;
@@ -92,11 +137,13 @@ impl<D: Dim> Term<D> for PressureGradient {
             PressureForm::Symmetric => "symmetric",
             PressureForm::Sum => "sum",
         };
-        let info = TermInfo::new("pressure-gradient").text("form", form);
-        vec![if self.wall_suction {
-            info
-        } else {
-            info.text("walls", "repulsive only")
-        }]
+        let mut info = TermInfo::new("pressure-gradient").text("form", form);
+        if !self.wall_suction {
+            info = info.text("walls", "repulsive only");
+        }
+        if self.tensile_control {
+            info = info.text("tensile_control", "sun-2017");
+        }
+        vec![info]
     }
 }

@@ -13,4 +13,5 @@ mod riemann;
 mod scatter;
 mod shifting;
 mod taylor_green;
+mod tensile_control;
 mod walls;

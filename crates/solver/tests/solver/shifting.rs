@@ -22,14 +22,14 @@ use sph_shifting::{DeltaPlusParams, FreeSurfaceDetection, NearWalls, QuasiLagran
 use sph_solver::{ParticleSet, ShiftingConfig, SimConfig, Simulation};
 use sph_terms::{AdamiWall, Continuity, PressureForm, PressureGradient, WallSlip};
 
-const N: usize = 20;
-const DX: f64 = 1.0 / N as f64;
-const H: f64 = 2.0 * DX;
+pub(crate) const N: usize = 20;
+pub(crate) const DX: f64 = 1.0 / N as f64;
+pub(crate) const H: f64 = 2.0 * DX;
 const U: f64 = 1.0;
 
 /// Lattice of `rows` rows on [0, 1] × [0, rows Δx], positions jittered by
 /// `amp` Δx × (a, b), fields from the same random numbers.
-fn lattice(jit: &[(f64, f64, f64, f64)], rows: usize, amp: f64) -> ParticleSet<D2> {
+pub(crate) fn lattice(jit: &[(f64, f64, f64, f64)], rows: usize, amp: f64) -> ParticleSet<D2> {
     let mut s = ParticleSet::<D2>::default();
     for k in 0..N * rows {
         let (a, b, c, d) = jit.get(k).copied().unwrap_or_default();
@@ -51,7 +51,7 @@ fn lattice(jit: &[(f64, f64, f64, f64)], rows: usize, amp: f64) -> ParticleSet<D
 }
 
 /// Periodic in x; periodic in y too unless `surface` (then the top is free).
-fn config(surface: bool, shifting: bool) -> SimConfig<D2> {
+pub(crate) fn config(surface: bool, shifting: bool) -> SimConfig<D2> {
     SimConfig {
         min: [0.0, if surface { -0.5 } else { 0.0 }, 0.0],
         max: [1.0, if surface { 1.5 } else { 1.0 }, 0.0],

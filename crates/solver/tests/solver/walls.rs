@@ -36,6 +36,7 @@ fn wall_force(p: f64, wall_suction: bool) -> (DVec2, f64) {
         PressureGradient {
             form: PressureForm::Sum,
             wall_suction,
+            ..Default::default()
         },
     );
     let s = common::sim(set, terms, true);
