@@ -14,6 +14,9 @@ fn default_k_nu() -> f64 {
 fn default_k_alpha() -> f64 {
     1.0
 }
+fn default_k_delta() -> f64 {
+    0.44
+}
 fn default_scale() -> f64 {
     1.0
 }
@@ -191,6 +194,9 @@ pub enum DensityDiffusionSpec {
         /// l/Δx (1).
         #[serde(default = "one")]
         l_over_dx: f64,
+        /// K_δ of the time-step bound Δt ≤ K_δ h²/ν^δ_max (the seed's 0.44).
+        #[serde(default = "default_k_delta")]
+        k_delta: f64,
     },
     /// EDAC (Ramachandran & Puri 2019): the pressure evolves with
     /// dp/dt = −ρc0²∇·u + (α h c0/8)∇²p instead of following the equation of state.

@@ -1,8 +1,8 @@
 //! Physical-sense checks of a scene together with its scheme.
 
 use crate::{
-    Block, BodyForce, ConfigError, EosSpec, InitialPressure, Probe, Scene, SchemeSpec, SoundSpeed,
-    Source, Velocity, Wall,
+    Block, BodyForce, ConfigError, DensityDiffusionSpec, EosSpec, InitialPressure, Probe, Scene,
+    SchemeSpec, SoundSpeed, Source, Velocity, Wall,
 };
 
 struct Checker<'a> {
@@ -389,6 +389,9 @@ pub fn validate(
         s.check(c >= 0.0 && c.is_finite(), "density_diffusion", || {
             format!("expected a coefficient ≥ 0, found {c}")
         });
+        if let DensityDiffusionSpec::Les { k_delta, .. } = dd {
+            s.positive(*k_delta, "density_diffusion.k_delta", "coefficient");
+        }
     }
     if let Some(r) = &scheme.riemann {
         s.check(scheme.density_diffusion.is_none(), "riemann", || {

@@ -17,8 +17,10 @@
 //! C_S = 0.12, C_δ = 6 and l = Δx (the particle spacing, the analogue of a grid
 //! LES width). Both coefficients change with the flow, so their time-step bounds
 //! are checked every step from the largest ‖D_i‖: Δt ≤ K_ν h²/ν^T_max (the laminar
-//! viscous bound) and Δt ≤ 0.44 h²/ν^δ_max (the δ-SPH bound Δt ≤ 0.44 h/(δ c0)
-//! with δ h c0 → ν^δ).
+//! viscous bound) and Δt ≤ K_δ h²/ν^δ_max, the δ-SPH bound Δt ≤ 0.44 h/(δ c0)
+//! with δ h c0 → ν^δ; K_δ is the seed's 0.44 by default (the `delta-les` preset
+//! takes 0.25: with the frozen D of RK4, 0.44 is not stable on the Taylor–Green
+//! vortex, docs/shifting/delta-les.md).
 //! References: A. Di Mascio, M. Antuono, A. Colagrossi, S. Marrone, "Smoothed particle
 //! hydrodynamics method from a large eddy simulation perspective", Phys. Fluids 29
 //! (2017) 035102; M. Antuono, S. Marrone, A. Di Mascio, A. Colagrossi, "Smoothed
@@ -119,6 +121,8 @@ pub struct LesDiffusion {
     pub l: f64,
     /// Smoothing length (for η²).
     pub h: f64,
+    /// K_δ of the bound Δt ≤ K_δ h²/ν^δ_max (the seed's 0.44).
+    pub k_delta: f64,
 }
 
 impl<D: Dim> PairwiseDiffusion<D> for LesDiffusion {
@@ -142,12 +146,13 @@ impl<D: Dim> PairwiseDiffusion<D> for LesDiffusion {
     }
     fn flow_dt_bound(&self, f: &Fields<'_, D>) -> Option<f64> {
         let nu = (self.c_delta * self.l).powi(2) * max_strain(f);
-        (nu > 0.0).then(|| 0.44 * self.h * self.h / nu)
+        (nu > 0.0).then(|| self.k_delta * self.h * self.h / nu)
     }
     fn info(&self) -> TermInfo {
         TermInfo::new("les-diffusion")
             .num("c_delta", self.c_delta)
             .num("l", self.l)
+            .num("k_delta", self.k_delta)
     }
 }
 

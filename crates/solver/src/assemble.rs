@@ -61,10 +61,15 @@ fn diffusion<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> Option<DensityDiffus
             full: matches!(spec, DensityDiffusionSpec::FourtakasFull { .. }),
         }),
         DensityDiffusionSpec::Edac { alpha } => DensityDiffusion::Edac(edac(alpha, h, c0)),
-        DensityDiffusionSpec::Les { c_delta, l_over_dx } => DensityDiffusion::Les(LesDiffusion {
+        DensityDiffusionSpec::Les {
+            c_delta,
+            l_over_dx,
+            k_delta,
+        } => DensityDiffusion::Les(LesDiffusion {
             c_delta,
             l: l_over_dx * scene.dx,
             h,
+            k_delta,
         }),
     })
 }
