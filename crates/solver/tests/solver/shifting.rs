@@ -50,6 +50,17 @@ pub(crate) fn lattice(jit: &[(f64, f64, f64, f64)], rows: usize, amp: f64) -> Pa
     s
 }
 
+/// Position jitter (sin((k + o) a), cos((k + o) b)) for `count` particles, fields
+/// unperturbed: the (a, b, c, d) entries of [`lattice`].
+pub(crate) fn wave_jitter(count: usize, o: f64, a: f64, b: f64) -> Vec<(f64, f64, f64, f64)> {
+    (0..count)
+        .map(|k| {
+            let t = k as f64 + o;
+            ((t * a).sin(), (t * b).cos(), 0.0, 0.0)
+        })
+        .collect()
+}
+
 /// Periodic in x; periodic in y too unless `surface` (then the top is free).
 pub(crate) fn config(surface: bool, shifting: bool) -> SimConfig<D2> {
     SimConfig {
@@ -141,12 +152,7 @@ fn shifting_reduces_a_random_perturbation() {
 #[test]
 fn free_surface_particles_are_never_shifted_across_the_surface() {
     let rows = 10;
-    let jit: Vec<(f64, f64, f64, f64)> = (0..N * rows)
-        .map(|k| {
-            let t = k as f64 + 0.5;
-            ((t * 3.7).sin(), (t * 5.3).cos(), 0.0, 0.0)
-        })
-        .collect();
+    let jit = wave_jitter(N * rows, 0.5, 3.7, 5.3);
     let mut s = sim(lattice(&jit, rows, 0.2), (Continuity,), true, true);
     s.evaluate(EvalMode::Combined);
     let top = rows as f64 * DX;
@@ -191,12 +197,7 @@ fn free_surface_particles_are_never_shifted_across_the_surface() {
 /// treatment and the wall direction s_i = Σ_wall ∇_iW_ij m_j/ρ0.
 fn shifting_over_a_floor(near_walls: NearWalls) -> Vec<(f64, DVec2, DVec2)> {
     let rows = 8;
-    let jit: Vec<(f64, f64, f64, f64)> = (0..N * rows)
-        .map(|k| {
-            let t = k as f64 + 0.25;
-            ((t * 7.1).sin(), (t * 2.9).cos(), 0.0, 0.0)
-        })
-        .collect();
+    let jit = wave_jitter(N * rows, 0.25, 7.1, 2.9);
     let mut set = lattice(&jit, rows, 0.2);
     for k in 0..3 * N {
         let x = DVec2::new(((k % N) as f64 + 0.5) * DX, -((k / N) as f64 + 0.5) * DX);

@@ -13,7 +13,7 @@
 //!   δ⁺ shifting in the scheme.
 
 use crate::common::eos;
-use crate::shifting::{config, lattice, DX, H, N};
+use crate::shifting::{config, lattice, wave_jitter, DX, H, N};
 use glam::DVec2;
 use sph_core::{EquationOfState, EvalMode, Kind, System, D2};
 use sph_kernels::{Kernel, WendlandC2};
@@ -26,13 +26,7 @@ type Sim = Simulation<D2, WendlandC2, (Continuity, PressureGradient)>;
 
 /// The slab at uniform pressure p after one evaluation, and the kernel support.
 fn slab(p: f64, form: PressureForm, control: bool, shifting: bool) -> (Sim, f64) {
-    let jit: Vec<(f64, f64, f64, f64)> = (0..N * ROWS)
-        .map(|k| {
-            let t = k as f64 + 0.5;
-            ((t * 3.7).sin(), (t * 5.3).cos(), 0.0, 0.0)
-        })
-        .collect();
-    let mut set = lattice(&jit, ROWS, 0.2);
+    let mut set = lattice(&wave_jitter(N * ROWS, 0.5, 3.7, 5.3), ROWS, 0.2);
     let rho = eos().density(p);
     for k in 0..set.len() {
         set.state.rho[k] = rho;
