@@ -76,8 +76,8 @@ pub struct Aux<D: Dim> {
     /// Free-surface flag per particle.
     pub free_surface: Vec<bool>,
     /// Free-surface region flag per particle: a free-surface particle or one with
-    /// a free-surface particle among its fluid neighbours (filled by the shifting
-    /// pass).
+    /// a free-surface particle among its fluid neighbours; filled after the
+    /// free-surface detection only when a term asks for [`Needs::SURFACE_REGION`].
     pub surface_region: Vec<bool>,
     /// Eddy viscosity ν_t per particle (LES models).
     pub nu_t: Vec<f64>,

@@ -43,8 +43,8 @@ pub struct PressureGradient {
     /// Whether a wall may attract fluid (negative pair coefficient); `false` keeps
     /// only the repulsive part of fluid–wall pairs.
     pub wall_suction: bool,
-    /// The tensile instability control of δ⁺-SPH (reads the free-surface region of
-    /// the shifting pre-pass).
+    /// The tensile instability control of δ⁺-SPH (reads the free-surface region,
+    /// `Aux::surface_region`).
     pub tensile_control: bool,
 }
 
