@@ -98,7 +98,7 @@ impl<D: Dim, T: Term<D>, const MODE: u8> PairScatter<D> for RhsScatter<'_, D, T,
     }
     #[inline(always)]
     fn visits(&self, f: &Fields<'_, D>, i: usize, j: usize) -> bool {
-        j > i || !f.is_fluid(j)
+        (j > i) | !f.is_fluid(j)
     }
     #[inline(always)]
     fn pair(

@@ -38,6 +38,9 @@ impl Entry for i16 {
     }
 }
 
+/// Entries per block of a list sweep (see `CellList::list_sweep`).
+const SWEEP_BLOCK: usize = 64;
+
 /// Resizes `v` to `need` with headroom, so that small changes of the neighbour
 /// count do not reallocate.
 fn size_for<T: Copy + Default>(v: &mut Vec<T>, need: usize) {
@@ -62,8 +65,8 @@ impl<D: Dim> CellList<D> {
     }
 
     /// The Verlet-list neighbours j of particle i within the support for which
-    /// `keep(j)` holds (tested before j's position is read). The list must be
-    /// current.
+    /// `keep(j)` holds (every entry's position is read; `keep` should be cheap and
+    /// free of branches). The list must be current.
     #[inline(always)]
     pub(crate) fn list_neighbours<K: Fn(usize) -> bool, F: FnMut(usize, D::V, f64)>(
         &self,
@@ -81,6 +84,12 @@ impl<D: Dim> CellList<D> {
     }
 
     /// The list entries `entries` (starting at list position `lo`) of particle i.
+    ///
+    /// Entries are taken in blocks of [`SWEEP_BLOCK`]: a first loop computes every
+    /// entry's separation and appends it to a small buffer, advancing the buffer's
+    /// end only where the entry is kept and within the support (no branch: about
+    /// 40 % of a Verlet list lies in the skin, a test the branch predictor cannot
+    /// learn); a second loop calls `f` on the kept entries, in list order.
     #[inline(always)]
     fn list_sweep<E: Entry, K: Fn(usize) -> bool, F: FnMut(usize, D::V, f64)>(
         &self,
@@ -93,30 +102,36 @@ impl<D: Dim> CellList<D> {
     ) {
         let r2max = self.radius * self.radius;
         let xi = x[i];
-        if self.list_shift.is_empty() {
-            for &e in entries {
-                let j = e.decode(i);
-                if !keep(j) {
-                    continue;
+        let mut js = [0usize; SWEEP_BLOCK];
+        let mut rs = [D::V::default(); SWEEP_BLOCK];
+        let mut r2s = [0.0f64; SWEEP_BLOCK];
+        for (b, block) in entries.chunks(SWEEP_BLOCK).enumerate() {
+            let mut n = 0;
+            if self.list_shift.is_empty() {
+                for &e in block {
+                    let j = e.decode(i);
+                    let r = xi - x[j];
+                    let r2 = r.norm2();
+                    js[n] = j;
+                    rs[n] = r;
+                    r2s[n] = r2;
+                    n += (keep(j) & (r2 < r2max)) as usize;
                 }
-                let r = xi - x[j];
-                let r2 = r.norm2();
-                if r2 < r2max {
-                    f(j, r, r2);
+            } else {
+                let at = lo + b * SWEEP_BLOCK;
+                let codes = &self.list_shift[at..at + block.len()];
+                for (&e, &code) in block.iter().zip(codes) {
+                    let j = e.decode(i);
+                    let r = (xi - x[j]) - self.shifts[code as usize];
+                    let r2 = r.norm2();
+                    js[n] = j;
+                    rs[n] = r;
+                    r2s[n] = r2;
+                    n += (keep(j) & (r2 < r2max)) as usize;
                 }
             }
-        } else {
-            let codes = &self.list_shift[lo..lo + entries.len()];
-            for (&e, &code) in entries.iter().zip(codes) {
-                let j = e.decode(i);
-                if !keep(j) {
-                    continue;
-                }
-                let r = (xi - x[j]) - self.shifts[code as usize];
-                let r2 = r.norm2();
-                if r2 < r2max {
-                    f(j, r, r2);
-                }
+            for k in 0..n {
+                f(js[k], rs[k], r2s[k]);
             }
         }
     }
