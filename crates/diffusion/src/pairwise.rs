@@ -80,17 +80,20 @@ fn laplacian_factor<D: Dim, M: PairwiseDiffusion<D>>(m: &M, g: &PairGeom<D>) -> 
     -g.r_ij.dot(g.grad_w) / (g.r2 + sph_core::term::eta2(m.h()))
 }
 
-/// Contributions of a fluid–fluid pair to D_i and D_j: K_ij and the Laplacian
-/// factor once, ψ from each side.
+/// Contributions of a fluid–fluid pair to D_i and D_j: K_ij, the Laplacian
+/// factor and ψ_ji once; particle j takes ψ_ij = −ψ_ji (the antisymmetry that
+/// [`PairwiseDiffusion::psi`] requires, here exact whatever the rounding of ψ
+/// from either side, so that the pair conserves volume to round-off).
 #[inline(always)]
 pub fn pair_rates<D: Dim, M: PairwiseDiffusion<D>>(
     m: &M,
     f: &Fields<'_, D>,
     g: &PairGeom<D>,
-    gs: &PairGeom<D>,
+    _gs: &PairGeom<D>,
 ) -> (f64, f64) {
     let k = 2.0 * m.coefficient(f, g) * laplacian_factor(m, g);
-    (k * m.psi(f, g) * f.vol(g.j), k * m.psi(f, gs) * f.vol(g.i))
+    let psi = m.psi(f, g);
+    (k * psi * f.vol(g.j), k * -psi * f.vol(g.i))
 }
 
 /// Implements [`sph_core::Term`] (class `Diffusive`, frozen in RK4) for a type that
