@@ -481,6 +481,20 @@ pub trait ShapeVisitor<D: Dim> {
     type Out;
     /// Called once with the active terms.
     fn visit<T: Term<D>>(self, terms: &T) -> Self::Out;
+    /// Whether the visitor evaluates in [`EvalMode::Combined`] only (a
+    /// one-evaluation integrator's fused pass), so that a set may hand it a
+    /// shape compiled for that mode alone through [`ShapeVisitor::visit_combined`].
+    fn is_combined(&self) -> bool {
+        false
+    }
+    /// [`ShapeVisitor::visit`] for a visitor that [`ShapeVisitor::is_combined`]:
+    /// a visitor that overrides it compiles `terms` for the combined mode alone.
+    fn visit_combined<T: Term<D>>(self, terms: &T) -> Self::Out
+    where
+        Self: Sized,
+    {
+        self.visit(terms)
+    }
 }
 
 /// A term set that can present its active terms as a concrete type, so that the

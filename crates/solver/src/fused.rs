@@ -44,6 +44,15 @@ impl<D: Dim, K: Kernel> ShapeVisitor<D> for RhsVisitor<'_, D, K> {
             }
         }
     }
+    fn is_combined(&self) -> bool {
+        self.mode == EvalMode::Combined
+    }
+    fn visit_combined<T: Term<D>>(self, t: &T) {
+        assert_eq!(self.mode, EvalMode::Combined, "a combined-mode shape");
+        let (c, k, f, r) = (self.cells, self.kernel, &self.f, self.rates);
+        c.run_pair_scatter(k, f, &RhsScatter::<D, T, 0>::new(t, f, r, None));
+        finish_scatter(t, self.mode, f, r, None);
+    }
 }
 
 /// The rates of every particle gathered per particle (zero for walls).

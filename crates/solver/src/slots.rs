@@ -204,7 +204,27 @@ impl<D: Dim> Shaped<D> for StandardTerms<D> {
             (None, Some(l), None) => v.visit(&(c, p, l, g, cf)),
             (Some(a), Some(l), None) => v.visit(&(c, p, a, l, g, cf)),
             (None, None, Some(d)) => v.visit(&(c, p, d, g, cf)),
-            (Some(a), None, Some(d)) => v.visit(&(c, p, a, d, g, cf)),
+            (Some(a), None, Some(d)) => {
+                // The one-evaluation schemes of the common diffusion models get a pass
+                // compiled for their model (the Molteni scheme's pair pass took a
+                // fifth longer with the nine-model enum matched per pair); in the
+                // combined mode only, to bound the code it adds.
+                if v.is_combined() {
+                    match d {
+                        DensityDiffusion::Molteni(m) => {
+                            return v.visit_combined(&(c, p, a, m, g, cf))
+                        }
+                        DensityDiffusion::Ferrari(m) => {
+                            return v.visit_combined(&(c, p, a, m, g, cf))
+                        }
+                        DensityDiffusion::Fourtakas(m) => {
+                            return v.visit_combined(&(c, p, a, m, g, cf))
+                        }
+                        _ => {}
+                    }
+                }
+                v.visit(&(c, p, a, d, g, cf))
+            }
             (None, Some(l), Some(d)) => v.visit(&(c, p, l, d, g, cf)),
             (Some(a), Some(l), Some(d)) => v.visit(&(c, p, a, l, d, g, cf)),
         }
