@@ -188,10 +188,10 @@ fn print_one(scene: &str, scheme: &str, rows: &Rows, steps: usize, warmup: f64) 
         rows[0].1.neighbour_builds, rows[0].1.mean_list_entries
     );
     println!("seconds per stage of the timed steps:");
-    println!("threads  M particle-steps/s  RHS/s    neighbours  walls   renorm  shifting  pairs   bound   other   peak B/particle");
+    println!("threads  M particle-steps/s  RHS/s    neighbours  walls   renorm  shifting  pairs   bound   other   peak B/particle  data B/particle");
     for (t, r) in rows {
         println!(
-            "{t:>7}  {:>18.3}  {:>7.1}  {:>10.3}  {:>6.3}  {:>6.3}  {:>8.3}  {:>6.3}  {:>6.3}  {:>6.3}  {:>15}",
+            "{t:>7}  {:>18.3}  {:>7.1}  {:>10.3}  {:>6.3}  {:>6.3}  {:>8.3}  {:>6.3}  {:>6.3}  {:>6.3}  {:>15}  {:>15}",
             r.particle_steps_per_second / 1e6,
             r.rhs_evaluations_per_second,
             r.neighbours_seconds,
@@ -202,6 +202,8 @@ fn print_one(scene: &str, scheme: &str, rows: &Rows, steps: usize, warmup: f64) 
             r.flow_bound_seconds,
             r.other_seconds,
             r.peak_bytes_per_particle
+                .map_or("n/a".to_string(), |b| format!("{b:.0}")),
+            r.data_bytes_per_particle
                 .map_or("n/a".to_string(), |b| format!("{b:.0}"))
         );
     }

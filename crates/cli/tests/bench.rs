@@ -67,5 +67,13 @@ fn bench_reports_stages_and_memory_per_particle() {
         assert!(b(&plain) > 56.0 + 100.0 && b(&plain) < 4000.0, "{plain}");
         // δ⁺ keeps the renormalisation results and the shifting velocity besides.
         assert!(b(&shifted) > b(&plain), "{} vs {}", b(&shifted), b(&plain));
+        // The data alone: the same bounds, and δ⁺ holds more of it.
+        let d = |r: &serde_json::Value| {
+            r["data_bytes_per_particle"]
+                .as_f64()
+                .expect("Linux reports it")
+        };
+        assert!(d(&plain) > 56.0 + 100.0 && d(&plain) < 4000.0, "{plain}");
+        assert!(d(&shifted) > d(&plain), "{} vs {}", d(&shifted), d(&plain));
     }
 }

@@ -350,6 +350,12 @@ pub struct BenchResult {
     /// (reset after the build) minus its resident size before the build (`None`
     /// where the OS does not report it).
     pub peak_bytes_per_particle: Option<f64>,
+    /// The simulation's data per particle (bytes): the process's anonymous
+    /// resident memory after the timed steps minus before the build, without the
+    /// executable's pages that the peak counts. The time loop does not allocate,
+    /// so these are the arrays of the loop; memory the set-up freed but the
+    /// allocator kept counts too, so it is an upper bound.
+    pub data_bytes_per_particle: Option<f64>,
 }
 
 /// One step of a preset simulation as `sph run` takes it (time-step bound,
@@ -407,6 +413,7 @@ fn bench_with<D: Dim, K: Kernel>(
 ) -> Result<Vec<(usize, BenchResult)>, String> {
     use sph_core::System;
     let base = memory::resident();
+    let base_anon = memory::anonymous();
     let mut sim = build::<D, K>(scene, scheme)?;
     // The peak of the time loop: the simulation's arrays and what the loop
     // allocates, not the transient buffers of the particle generation.
@@ -440,6 +447,9 @@ fn bench_with<D: Dim, K: Kernel>(
         let peak = base
             .zip(memory::peak())
             .map(|(b, p)| p.saturating_sub(b) as f64 / n as f64);
+        let data = base_anon
+            .zip(memory::anonymous())
+            .map(|(b, a)| a.saturating_sub(b) as f64 / n as f64);
         out.push((
             t,
             BenchResult {
@@ -464,6 +474,7 @@ fn bench_with<D: Dim, K: Kernel>(
                 flow_bound_seconds: sim.timers.flow_bound.as_secs_f64(),
                 other_seconds: (seconds - staged.as_secs_f64()).max(0.0),
                 peak_bytes_per_particle: peak,
+                data_bytes_per_particle: data,
                 simulated_time: sim.time(),
                 simulated_span: sim.time() - sim_t0,
             },

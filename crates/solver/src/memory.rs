@@ -13,6 +13,13 @@ pub fn reset_peak() {
     let _ = std::fs::write("/proc/self/clear_refs", "5");
 }
 
+/// The process's anonymous resident memory in bytes (heap and stacks: the data,
+/// without the pages of the executable and of shared libraries that `resident`
+/// also counts).
+pub fn anonymous() -> Option<u64> {
+    status_bytes("RssAnon:")
+}
+
 /// The process's resident high-water mark in bytes.
 pub fn peak() -> Option<u64> {
     status_bytes("VmHWM:")
