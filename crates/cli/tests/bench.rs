@@ -57,23 +57,22 @@ fn bench_reports_stages_and_memory_per_particle() {
     assert!(shifted["renormalisation_seconds"].as_f64().unwrap() > 0.0);
     assert!(shifted["shifting_seconds"].as_f64().unwrap() > 0.0);
     if cfg!(target_os = "linux") {
-        let b = |r: &serde_json::Value| {
-            r["peak_bytes_per_particle"]
-                .as_f64()
-                .expect("Linux reports it")
-        };
-        // At least the state (x, u in 2D, ρ, p, m: 56 B) and the Verlet list
-        // (~37 entries of 4 B); less than a few kB.
-        assert!(b(&plain) > 56.0 + 100.0 && b(&plain) < 4000.0, "{plain}");
-        // δ⁺ keeps the renormalisation results and the shifting velocity besides.
-        assert!(b(&shifted) > b(&plain), "{} vs {}", b(&shifted), b(&plain));
-        // The data alone: the same bounds, and δ⁺ holds more of it.
-        let d = |r: &serde_json::Value| {
-            r["data_bytes_per_particle"]
-                .as_f64()
-                .expect("Linux reports it")
-        };
-        assert!(d(&plain) > 56.0 + 100.0 && d(&plain) < 4000.0, "{plain}");
-        assert!(d(&shifted) > d(&plain), "{} vs {}", d(&shifted), d(&plain));
+        // The peak (the executable's pages included) and the data alone: at least
+        // the state (x, u in 2D, ρ, p, m: 56 B) and the Verlet list (~37 entries of
+        // 4 B), less than a few kB; δ⁺ keeps the renormalisation results and the
+        // shifting velocity besides.
+        for key in ["peak_bytes_per_particle", "data_bytes_per_particle"] {
+            let b = |r: &serde_json::Value| r[key].as_f64().expect("Linux reports it");
+            assert!(
+                b(&plain) > 56.0 + 100.0 && b(&plain) < 4000.0,
+                "{key}: {plain}"
+            );
+            assert!(
+                b(&shifted) > b(&plain),
+                "{key}: {} vs {}",
+                b(&shifted),
+                b(&plain)
+            );
+        }
     }
 }
