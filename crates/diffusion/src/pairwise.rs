@@ -89,7 +89,6 @@ pub fn pair_rates<D: Dim, M: PairwiseDiffusion<D>>(
     m: &M,
     f: &Fields<'_, D>,
     g: &PairGeom<D>,
-    _gs: &PairGeom<D>,
 ) -> (f64, f64) {
     let k = 2.0 * m.coefficient(f, g) * laplacian_factor(m, g);
     let psi = m.psi(f, g);
@@ -137,11 +136,11 @@ macro_rules! pairwise_diffusion_term {
                 &self,
                 f: &sph_core::Fields<'_, D>,
                 g: &sph_core::PairGeom<D>,
-                gs: &sph_core::PairGeom<D>,
+                _gs: &sph_core::PairGeom<D>,
                 acc_i: &mut sph_core::Rates<D>,
                 acc_j: &mut sph_core::Rates<D>,
             ) {
-                let (ri, rj) = $crate::pairwise::pair_rates::<D, $t>(self, f, g, gs);
+                let (ri, rj) = $crate::pairwise::pair_rates::<D, $t>(self, f, g);
                 match <$t as $crate::PairwiseDiffusion<D>>::TARGET {
                     $crate::Target::Density => {
                         acc_i.drho += ri;

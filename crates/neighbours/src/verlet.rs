@@ -107,27 +107,26 @@ impl<D: Dim> CellList<D> {
         let mut r2s = [0.0f64; SWEEP_BLOCK];
         for (b, block) in entries.chunks(SWEEP_BLOCK).enumerate() {
             let mut n = 0;
+            // Appends neighbour j at separation r; the end advances only for a kept
+            // neighbour within the support.
+            let mut append = |j: usize, r: D::V| {
+                let r2 = r.norm2();
+                js[n] = j;
+                rs[n] = r;
+                r2s[n] = r2;
+                n += (keep(j) & (r2 < r2max)) as usize;
+            };
             if self.list_shift.is_empty() {
                 for &e in block {
                     let j = e.decode(i);
-                    let r = xi - x[j];
-                    let r2 = r.norm2();
-                    js[n] = j;
-                    rs[n] = r;
-                    r2s[n] = r2;
-                    n += (keep(j) & (r2 < r2max)) as usize;
+                    append(j, xi - x[j]);
                 }
             } else {
                 let at = lo + b * SWEEP_BLOCK;
                 let codes = &self.list_shift[at..at + block.len()];
                 for (&e, &code) in block.iter().zip(codes) {
                     let j = e.decode(i);
-                    let r = (xi - x[j]) - self.shifts[code as usize];
-                    let r2 = r.norm2();
-                    js[n] = j;
-                    rs[n] = r;
-                    r2s[n] = r2;
-                    n += (keep(j) & (r2 < r2max)) as usize;
+                    append(j, (xi - x[j]) - self.shifts[code as usize]);
                 }
             }
             for k in 0..n {

@@ -27,12 +27,10 @@ pub(crate) struct RhsVisitor<'a, D: Dim, K: Kernel> {
 impl<D: Dim, K: Kernel> ShapeVisitor<D> for RhsVisitor<'_, D, K> {
     type Out = ();
     fn visit<T: Term<D>>(self, t: &T) {
-        let (c, k, f, r) = (self.cells, self.kernel, &self.f, self.rates);
+        let (c, k, f) = (self.cells, self.kernel, &{ self.f });
+        let r = &mut *self.rates;
         match self.mode {
-            EvalMode::Combined => {
-                c.run_pair_scatter(k, f, &RhsScatter::<D, T, 0>::new(t, f, r, None));
-                finish_scatter(t, self.mode, f, r, None);
-            }
+            EvalMode::Combined => self.visit_combined(t),
             EvalMode::StandardOnly => {
                 c.run_pair_scatter(k, f, &RhsScatter::<D, T, 2>::new(t, f, r, None));
                 finish_scatter(t, self.mode, f, r, None);
