@@ -179,6 +179,11 @@ pub struct CellList<D: Dim> {
     /// Largest ring distance min(|j − i|, n − |j − i|) of the current Verlet
     /// list: small for a periodic set, whose wrap-around pairs join its two ends.
     pub(crate) ring_offset: usize,
+    /// Reach of each particle in the current Verlet list: the largest index it
+    /// writes in a scatter pass, max(i, largest entry j) (`crate::pass`).
+    pub(crate) list_reach: Vec<u32>,
+    /// The scatter plan of the current list for a thread count, made by the build.
+    pub(crate) list_plan: Option<(usize, crate::pass::Plan)>,
     /// Layout of the next single-sweep build (`crate::verlet`), from the last build.
     pub(crate) list_parts: Vec<ListPart>,
     /// Sweeps of the cells the last list build took (1, or 2 when it counted first).
@@ -209,6 +214,8 @@ impl<D: Dim> CellList<D> {
             allow_compact: true,
             max_offset: 0,
             ring_offset: 0,
+            list_reach: Vec::new(),
+            list_plan: None,
             list_parts: Vec::new(),
             list_sweeps: 0,
             shifts: [D::V::ZERO; 27],
@@ -271,6 +278,7 @@ impl<D: Dim> CellList<D> {
         self.x_ref.extend_from_slice(x);
         self.builds += 1;
         self.list_valid = false;
+        self.list_plan = None;
     }
 
     /// Records that the caller permuted its particle arrays by [`CellList::order`]:

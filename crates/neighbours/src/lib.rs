@@ -13,6 +13,7 @@
 
 mod grid;
 mod pass;
+mod plan;
 mod verlet;
 
 pub use grid::{BuildError, CellList, Grid};

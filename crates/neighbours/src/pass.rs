@@ -1,15 +1,27 @@
 //! The pair loop: executes a [`PairPass`] over all particles in parallel.
 
+use crate::plan::{LinearPlan, MAX_PARTS, MIN_PART};
 use crate::CellList;
 use rayon::prelude::*;
 use sph_core::{Dim, Fields, PairGeom, PairPass, PairScatter};
 use sph_kernels::Kernel;
+use std::ops::Range;
 
 /// Particles per rayon work item in a pair pass.
 const MIN_LEN: usize = 128;
 
-/// Most parts of a parallel scatter pass.
-const MAX_PARTS: usize = 64;
+/// How a scatter pass runs: serially, in parts of the index range, or in parts
+/// of the index range closed into a ring (a periodic set).
+///
+/// The linear plan is held inline (2 KB): the list keeps one, rebuilt with the
+/// list, and boxing it would allocate at every build.
+#[allow(clippy::large_enum_variant)]
+#[derive(Clone, Debug)]
+pub(crate) enum Plan {
+    Serial,
+    Linear(LinearPlan),
+    Ring(usize),
+}
 
 impl<D: Dim> CellList<D> {
     /// Runs `pass` for every active particle: gathers its neighbours, evaluates the
@@ -114,24 +126,24 @@ impl<D: Dim> CellList<D> {
     /// Runs `pass` over every pair of the current Verlet list once (Newton's
     /// third law: the pairs (i, j) that [`PairScatter::visits`] accepts, from
     /// the particles it [`PairScatter::sweeps`]), adding to both particles: in
-    /// parallel where the set is large for its list's index spread, serially
-    /// otherwise (one thread, or a small set).
+    /// parallel where the set is large enough, serially otherwise (one thread,
+    /// or a small set).
     ///
-    /// Particles are sorted by cell, so the neighbours of i lie within
-    /// b = max |j − i| of it. On several threads the set is cut into parts of at
-    /// least 2b particles, balanced by list entries; each part first runs its
-    /// particles but the last b (their pairs stay inside the part), then the seams
-    /// (the last b of each part, whose pairs reach b into the next) run in
-    /// parallel with each other: the seams are 2b apart, so no two threads ever
-    /// add to one particle.
+    /// Particles are sorted by cell, and a pass run from i adds to i and to list
+    /// entries j > i only, up to i's reach (recorded by the list build). On
+    /// several threads the set is cut into parts balanced by list entries, run
+    /// in two phases whose tasks never add to one particle at the same time
+    /// (`crate::plan`): first each part up to the first particle whose reach
+    /// leaves it, then the rest of each part, its seam.
     ///
     /// In a periodic set the wrap-around pairs join the two ends of the index
-    /// range, so b is the whole set; closed into a ring, the spread is the ring
-    /// distance b = max min(|j − i|, n − |j − i|), small again. The ring is cut
-    /// into parts of at least 4b: each part runs its particles but b at either
-    /// end (their writes stay inside the part), then the seams, the 2b particles
-    /// around each cut (the one at 0 wrapping round from n − b), run in parallel:
-    /// a seam writes within 2b of its cut, and cuts are 4b apart.
+    /// range, so the reaches near index 0 span the whole set; closed into a
+    /// ring, the spread is the ring distance b = max min(|j − i|, n − |j − i|),
+    /// small again. The ring is cut into parts of at least 4b: each part runs
+    /// its particles but b at either end (their writes stay inside the part),
+    /// then the seams, the 2b particles around each cut (the one at 0 wrapping
+    /// round from n − b), run in parallel: a seam writes within 2b of its cut,
+    /// and cuts are 4b apart.
     pub fn run_pair_scatter<K: Kernel, P: PairScatter<D>>(
         &self,
         kernel: &K,
@@ -143,77 +155,95 @@ impl<D: Dim> CellList<D> {
             "the scatter pass needs the current Verlet list of the set"
         );
         let n = f.x.len();
-        let (parts, ring) = self.scatter_plan(n);
-        if parts == 1 {
-            self.scatter_range(kernel, f, pass, 0, n);
-            return;
-        }
-        let (b, width) = if ring {
-            (self.ring_offset.max(1), 4)
-        } else {
-            (self.max_offset.max(1), 2)
+        let fresh;
+        let plan = match &self.list_plan {
+            Some((threads, plan)) if *threads == rayon::current_num_threads() => plan,
+            _ => {
+                fresh = self.scatter_plan(n);
+                &fresh
+            }
         };
-        // Cuts balanced by list entries; equal counts if that leaves a part short.
-        let mut cut = [0usize; MAX_PARTS + 1];
-        let total = self.list_start[n] as usize;
-        for (p, c) in cut.iter_mut().enumerate().take(parts + 1) {
-            let target = (total * p / parts) as u32;
-            *c = self.list_start[..n].partition_point(|&s| s < target);
-        }
-        cut[parts] = n;
-        if (0..parts).any(|p| cut[p + 1] - cut[p] < width * b) {
-            for (p, c) in cut.iter_mut().enumerate().take(parts + 1) {
-                *c = n * p / parts;
+        match plan {
+            Plan::Serial => self.scatter_range(kernel, f, pass, 0, n),
+            Plan::Linear(plan) => {
+                (0..plan.parts()).into_par_iter().for_each(|p| {
+                    let r = plan.first(p);
+                    self.scatter_range(kernel, f, pass, r.start, r.end);
+                });
+                (0..plan.groups()).into_par_iter().for_each(|g| {
+                    for r in plan.seams(g) {
+                        self.scatter_range(kernel, f, pass, r.start, r.end);
+                    }
+                });
+            }
+            &Plan::Ring(parts) => {
+                let b = self.ring_offset.max(1);
+                // Cuts balanced by list entries; equal counts if that leaves a
+                // part short.
+                let mut cut = [0usize; MAX_PARTS + 1];
+                let total = self.list_start[n] as usize;
+                for (p, c) in cut.iter_mut().enumerate().take(parts) {
+                    let target = (total * p / parts) as u32;
+                    *c = self.list_start[..n].partition_point(|&s| s < target);
+                }
+                cut[parts] = n;
+                if (0..parts).any(|p| cut[p + 1] - cut[p] < 4 * b) {
+                    for (p, c) in cut.iter_mut().enumerate().take(parts + 1) {
+                        *c = n * p / parts;
+                    }
+                }
+                (0..parts).into_par_iter().for_each(|p| {
+                    self.scatter_range(kernel, f, pass, cut[p] + b, cut[p + 1] - b);
+                });
+                (0..parts).into_par_iter().for_each(|p| {
+                    if p == 0 {
+                        self.scatter_range(kernel, f, pass, n - b, n);
+                        self.scatter_range(kernel, f, pass, 0, b);
+                    } else {
+                        self.scatter_range(kernel, f, pass, cut[p] - b, cut[p] + b);
+                    }
+                });
             }
         }
-        let cut = &cut[..=parts];
-        if ring {
-            (0..parts).into_par_iter().for_each(|p| {
-                self.scatter_range(kernel, f, pass, cut[p] + b, cut[p + 1] - b);
-            });
-            (0..parts).into_par_iter().for_each(|p| {
-                if p == 0 {
-                    self.scatter_range(kernel, f, pass, n - b, n);
-                    self.scatter_range(kernel, f, pass, 0, b);
-                } else {
-                    self.scatter_range(kernel, f, pass, cut[p] - b, cut[p] + b);
-                }
-            });
-            return;
-        }
-        (0..parts).into_par_iter().for_each(|p| {
-            let hi = if p + 1 == parts { n } else { cut[p + 1] - b };
-            self.scatter_range(kernel, f, pass, cut[p], hi);
-        });
-        (1..parts).into_par_iter().for_each(|p| {
-            self.scatter_range(kernel, f, pass, cut[p] - b, cut[p]);
-        });
     }
 
     /// Parts of a scatter pass over `n` particles (1: serial): at most four per
-    /// thread, each at least twice the list's index spread (four times its ring
+    /// thread, each of at least 512 particles (at least four times the ring
     /// spread for a periodic set, see [`CellList::run_pair_scatter`]).
     pub fn scatter_parts(&self, n: usize) -> usize {
-        self.scatter_plan(n).0
+        match self.scatter_plan(n) {
+            Plan::Serial => 1,
+            Plan::Linear(plan) => plan.parts(),
+            Plan::Ring(parts) => parts,
+        }
     }
 
-    /// The parts of a scatter pass and whether they are cut from the ring.
-    fn scatter_plan(&self, n: usize) -> (usize, bool) {
+    /// How a scatter pass over `n` particles runs.
+    pub(crate) fn scatter_plan(&self, n: usize) -> Plan {
         let threads = rayon::current_num_threads();
         if threads == 1 {
-            return (1, false);
+            return Plan::Serial;
         }
         let most = (4 * threads).min(MAX_PARTS);
-        let linear = most.min(n / (2 * self.max_offset.max(1)));
-        if linear >= 2 {
-            return (linear, false);
+        if !self.list_shift.is_empty() {
+            let ring = most.min(n / (4 * self.ring_offset.max(1)));
+            if ring >= 2 {
+                return Plan::Ring(ring);
+            }
         }
-        let ring = most.min(n / (4 * self.ring_offset.max(1)));
-        if ring >= 2 {
-            (ring, true)
-        } else {
-            (1, false)
+        let parts = most.min(n / MIN_PART);
+        if parts < 2 || self.list_reach.len() != n {
+            return Plan::Serial;
         }
+        // The number of parts whose plan is estimated fastest, the work of a
+        // particle range taken as its list entries.
+        let st = &self.list_start;
+        let work = |r: Range<usize>| (st[r.end] - st[r.start]) as u64;
+        let plan = (2..=parts)
+            .map(|p| LinearPlan::new(st, &self.list_reach, self.max_offset, p))
+            .min_by_key(|p| p.cost(threads, work))
+            .expect("at least two parts");
+        Plan::Linear(plan)
     }
 
     /// Particles lo..hi of a scatter pass, serially.

@@ -181,6 +181,8 @@ impl<D: Dim> CellList<D> {
         let mut list = std::mem::take(&mut self.list);
         let mut list16 = std::mem::take(&mut self.list16);
         let mut parts = std::mem::take(&mut self.list_parts);
+        let mut hi = std::mem::take(&mut self.list_reach);
+        hi.resize(n, 0);
         if parts.last().is_none_or(|p| p.end != n) {
             // No layout from the build before: regions of no room, so that the
             // sweep only counts.
@@ -200,7 +202,10 @@ impl<D: Dim> CellList<D> {
                 &mut parts,
                 &mut list16,
                 &mut shift,
-                &mut start[1..],
+                Counts {
+                    count: &mut start[1..],
+                    hi: &mut hi,
+                },
             )
         } else {
             size_for(&mut list, cap);
@@ -211,7 +216,10 @@ impl<D: Dim> CellList<D> {
                 &mut parts,
                 &mut list,
                 &mut shift,
-                &mut start[1..],
+                Counts {
+                    count: &mut start[1..],
+                    hi: &mut hi,
+                },
             )
         };
         let compact = self.allow_compact && max_offset <= i16::MAX as usize;
@@ -266,11 +274,13 @@ impl<D: Dim> CellList<D> {
         self.list16 = list16;
         self.list_shift = shift;
         self.list_parts = parts;
+        self.list_reach = hi;
         self.list_sweeps = if one_sweep { 1 } else { 2 };
         self.compact = compact;
         self.max_offset = max_offset;
         self.ring_offset = ring_offset;
         self.list_valid = true;
+        self.list_plan = Some((rayon::current_num_threads(), self.scatter_plan(n)));
     }
 
     /// Sweeps of the cells the last [`CellList::build_list`] took: 1 when the
@@ -413,9 +423,24 @@ fn empty_parts(n: usize, parts: &mut Vec<ListPart>) {
     parts.retain(|p| p.end > p.first);
 }
 
+/// What a list sweep writes per particle: its entry count and its reach.
+struct Counts<'a> {
+    count: &'a mut [u32],
+    hi: &'a mut [u32],
+}
+
+impl<'a> Counts<'a> {
+    fn split_at(self, at: usize) -> (Counts<'a>, Counts<'a>) {
+        let (c1, c2) = self.count.split_at_mut(at);
+        let (h1, h2) = self.hi.split_at_mut(at);
+        (Counts { count: c1, hi: h1 }, Counts { count: c2, hi: h2 })
+    }
+}
+
 /// One sweep over the parts: each writes its particles' entries into its region
-/// (as far as the region holds them), their counts into `counts` (particle i at
-/// `counts[i − parts[0].first]`) and its entry count into `used`; returns the
+/// (as far as the region holds them), their counts and their reach max(i,
+/// largest entry j) into `out` (particle i at index i − parts[0].first) and its
+/// entry count into `used`; returns the
 /// largest |j − i| and the largest ring distance min(|j − i|, n − |j − i|) (n
 /// particles: the spread of a periodic set once its index range is closed into
 /// a ring). `list` and `shift` start at `parts[0].base`.
@@ -426,7 +451,7 @@ fn fill_parts<D: Dim, E: Entry>(
     parts: &mut [ListPart],
     list: &mut [E],
     shift: &mut [u8],
-    counts: &mut [u32],
+    out: Counts<'_>,
 ) -> (usize, usize) {
     if parts.is_empty() {
         return (0, 0);
@@ -435,7 +460,7 @@ fn fill_parts<D: Dim, E: Entry>(
         let n = x.len();
         let (cap, mut k, mut far, mut ring) = (p.cap, 0usize, 0usize, 0usize);
         for i in p.first..p.end {
-            let mut c = 0u32;
+            let (mut c, mut top) = (0u32, i);
             cl.visit(x, x[i], cl.cell_coords(i), i, reach, |j, _, _, code| {
                 if k < cap {
                     list[k] = E::encode(i, j);
@@ -448,8 +473,10 @@ fn fill_parts<D: Dim, E: Entry>(
                 let d = j.abs_diff(i);
                 far = far.max(d);
                 ring = ring.max(d.min(n - d));
+                top = top.max(j);
             });
-            counts[i - p.first] = c;
+            out.count[i - p.first] = c;
+            out.hi[i - p.first] = top as u32;
         }
         p.used = k;
         return (far, ring);
@@ -459,15 +486,15 @@ fn fill_parts<D: Dim, E: Entry>(
     let at = parts[mid].first - parts[0].first;
     let (p1, p2) = parts.split_at_mut(mid);
     let (l1, l2) = list.split_at_mut(split);
-    let (c1, c2) = counts.split_at_mut(at);
+    let (o1, o2) = out.split_at(at);
     let (s1, s2) = if shift.is_empty() {
         (&mut [][..], &mut [][..])
     } else {
         shift.split_at_mut(split)
     };
     let (a, b) = rayon::join(
-        || fill_parts(cl, x, reach, p1, l1, s1, c1),
-        || fill_parts(cl, x, reach, p2, l2, s2, c2),
+        || fill_parts(cl, x, reach, p1, l1, s1, o1),
+        || fill_parts(cl, x, reach, p2, l2, s2, o2),
     );
     (a.0.max(b.0), a.1.max(b.1))
 }

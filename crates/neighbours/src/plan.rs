@@ -1,0 +1,218 @@
+//! How a scatter pass over an index range is cut into tasks that never add to
+//! one particle at the same time.
+//!
+//! A scatter pass run from particle i adds to i and to the entries j > i of its
+//! Verlet list (never to an entry j < i: [`sph_core::PairScatter::visits`]), so
+//! its writes lie in [i, reach_i], reach_i = max(i, largest entry j), which the
+//! list build records per particle. The range is cut into parts balanced by list
+//! entries. In the first phase each part runs, in parallel with the others, its
+//! particles up to the first one whose reach leaves the part: all their writes
+//! stay inside the part. The rest of each part, its seam, runs in the second
+//! phase; a seam writes in [its first particle, the largest reach in it], and
+//! seams whose write ranges overlap run as one task, in order, so the tasks of
+//! the second phase are disjoint too. The seams are as short as the reaches near
+//! the cuts allow: in a 3D tank sorted by horizontal layers of cells, a floor
+//! layer with many wall particles sets the largest index spread of the set, but
+//! a cut among the fluid layers above it has a seam of one fluid layer.
+
+use std::ops::Range;
+
+/// Most parts of a parallel scatter pass.
+pub(crate) const MAX_PARTS: usize = 64;
+
+/// Fewest particles per part of a parallel scatter pass.
+pub(crate) const MIN_PART: usize = 512;
+
+/// The two phases of a parallel scatter pass over particles 0..n.
+#[derive(Clone, Debug)]
+pub(crate) struct LinearPlan {
+    parts: usize,
+    /// Part p holds particles cut[p]..cut[p + 1].
+    cut: [usize; MAX_PARTS + 1],
+    /// Part p's first phase runs cut[p]..seam[p], its seam seam[p]..cut[p + 1].
+    seam: [usize; MAX_PARTS],
+    groups: usize,
+    /// Second-phase task g runs the seams of parts group[g].0..=group[g].1.
+    group: [(usize, usize); MAX_PARTS],
+}
+
+impl LinearPlan {
+    /// The plan for the list with entry starts `start` (n + 1 of them) and
+    /// per-particle reach `reach` (n), whose entries lie within `spread` of their
+    /// particle, in `parts` parts (2 ≤ parts ≤ [`MAX_PARTS`]).
+    pub(crate) fn new(start: &[u32], reach: &[u32], spread: usize, parts: usize) -> Self {
+        let n = reach.len();
+        debug_assert!((2..=MAX_PARTS).contains(&parts) && start.len() == n + 1);
+        let mut plan = LinearPlan {
+            parts,
+            cut: [n; MAX_PARTS + 1],
+            seam: [n; MAX_PARTS],
+            groups: 0,
+            group: [(0, 0); MAX_PARTS],
+        };
+        let total = start[n] as usize;
+        plan.cut[0] = 0;
+        for p in 1..parts {
+            let target = (total * p / parts) as u32;
+            plan.cut[p] = start[..n].partition_point(|&s| s < target);
+        }
+        // The write range of the current second-phase task ends at `top`.
+        let mut top = None;
+        for p in 0..parts - 1 {
+            let (lo, end) = (plan.cut[p], plan.cut[p + 1]);
+            // Only the last `spread` particles of a part can reach beyond it.
+            let from = lo.max(end.saturating_sub(spread));
+            let seam = (from..end)
+                .find(|&i| reach[i] as usize >= end)
+                .unwrap_or(end);
+            plan.seam[p] = seam;
+            if seam == end {
+                continue;
+            }
+            let r = reach[seam..end]
+                .iter()
+                .map(|&r| r as usize)
+                .max()
+                .unwrap_or(seam);
+            match top {
+                Some(t) if seam <= t => {
+                    plan.group[plan.groups - 1].1 = p;
+                    top = Some(t.max(r));
+                }
+                _ => {
+                    plan.group[plan.groups] = (p, p);
+                    plan.groups += 1;
+                    top = Some(r);
+                }
+            }
+        }
+        plan
+    }
+
+    /// An estimate of the time of the plan on `threads` threads, with `work(r)`
+    /// the work of particle range r: per phase the larger of its largest task
+    /// and its total over the threads.
+    pub(crate) fn cost(&self, threads: usize, work: impl Fn(Range<usize>) -> u64) -> u64 {
+        let phase = |tasks: &mut dyn Iterator<Item = u64>| {
+            let (mut most, mut sum) = (0u64, 0u64);
+            for t in tasks {
+                most = most.max(t);
+                sum += t;
+            }
+            most.max(sum.div_ceil(threads as u64))
+        };
+        let first = phase(&mut (0..self.parts).map(|p| work(self.first(p))));
+        let second = phase(&mut (0..self.groups).map(|g| self.seams(g).map(&work).sum()));
+        first + second
+    }
+
+    /// Number of parts (tasks of the first phase).
+    pub(crate) fn parts(&self) -> usize {
+        self.parts
+    }
+
+    /// Number of tasks of the second phase.
+    pub(crate) fn groups(&self) -> usize {
+        self.groups
+    }
+
+    /// The particles of part p that the first phase runs.
+    pub(crate) fn first(&self, p: usize) -> Range<usize> {
+        self.cut[p]..self.seam[p]
+    }
+
+    /// The particle ranges, in order, of second-phase task g.
+    pub(crate) fn seams(&self, g: usize) -> impl Iterator<Item = Range<usize>> + '_ {
+        let (a, b) = self.group[g];
+        (a..=b).map(|p| self.seam[p]..self.cut[p + 1])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// A list of n particles: entry counts, and reaches within `spread`.
+    fn lists() -> impl Strategy<Value = (Vec<u32>, Vec<u32>, usize, usize)> {
+        (2usize..3000, 1usize..400, 2usize..=MAX_PARTS).prop_flat_map(|(n, spread, parts)| {
+            (
+                proptest::collection::vec(0u32..40, n),
+                proptest::collection::vec(0usize..=spread, n),
+                Just(spread),
+                Just(parts),
+            )
+                .prop_map(|(counts, offs, spread, parts)| {
+                    let n = counts.len();
+                    let mut start = vec![0u32; n + 1];
+                    for i in 0..n {
+                        start[i + 1] = start[i] + counts[i];
+                    }
+                    let reach = offs
+                        .iter()
+                        .enumerate()
+                        .map(|(i, o)| (i + o).min(n - 1) as u32)
+                        .collect();
+                    (start, reach, spread, parts)
+                })
+        })
+    }
+
+    /// Marks the writes [i, reach_i] of every particle of `ranges` as `task`,
+    /// failing where another task of the phase already wrote.
+    fn claim(owner: &mut [Option<usize>], reach: &[u32], ranges: &[Range<usize>], task: usize) {
+        for r in ranges {
+            for i in r.clone() {
+                for k in i..=reach[i] as usize {
+                    match owner[k] {
+                        Some(t) if t != task => {
+                            panic!("particle {k}: written by tasks {t} and {task} of one phase")
+                        }
+                        _ => owner[k] = Some(task),
+                    }
+                }
+            }
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn the_tasks_of_a_phase_never_write_one_particle((start, reach, spread, parts) in lists()) {
+            let n = reach.len();
+            let plan = LinearPlan::new(&start, &reach, spread, parts);
+            let mut runs = vec![0u32; n];
+            let mut owner = vec![None; n];
+            for p in 0..plan.parts() {
+                claim(&mut owner, &reach, &[plan.first(p)], p);
+                plan.first(p).for_each(|i| runs[i] += 1);
+            }
+            let mut owner = vec![None; n];
+            for g in 0..plan.groups() {
+                let seams: Vec<_> = plan.seams(g).collect();
+                claim(&mut owner, &reach, &seams, g);
+                seams.iter().flat_map(|r| r.clone()).for_each(|i| runs[i] += 1);
+            }
+            prop_assert!(runs.iter().all(|&r| r == 1), "every particle runs exactly once");
+        }
+    }
+
+    #[test]
+    fn short_reaches_near_the_cuts_give_short_seams() {
+        // 4000 particles whose reach is 1000 in the first quarter and 10 after, in
+        // four parts: the first part is all seam, and its writes reach into the
+        // second's seam, which joins its task; the cut at 3000 gets a seam of 10.
+        let n = 4000;
+        let start: Vec<u32> = (0..=n as u32).collect();
+        let reach: Vec<u32> = (0..n)
+            .map(|i| (i + if i < 1000 { 1000 } else { 10 }).min(n - 1) as u32)
+            .collect();
+        let plan = LinearPlan::new(&start, &reach, 1000, 4);
+        assert_eq!(plan.first(0), 0..0);
+        assert_eq!(plan.first(1), 1000..1990);
+        assert_eq!(plan.first(2), 2000..2990);
+        assert_eq!(plan.first(3), 3000..4000);
+        assert_eq!(plan.groups(), 2);
+        assert_eq!(plan.seams(0).collect::<Vec<_>>(), vec![0..1000, 1990..2000]);
+        assert_eq!(plan.seams(1).collect::<Vec<_>>(), vec![2990..3000]);
+    }
+}
