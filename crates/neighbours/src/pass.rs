@@ -52,6 +52,22 @@ impl<D: Dim> CellList<D> {
             .for_each(|(k, o)| self.gather(kernel, f, pass, start + k, o));
     }
 
+    /// [`CellList::run_pass`] for the particles listed in `out` alone: for
+    /// each entry (i, o), in parallel, o becomes the pass's output for particle
+    /// i (a pass whose active particles are a known subset, without an output
+    /// per particle of the set).
+    pub fn run_pass_on<K: Kernel, P: PairPass<D>>(
+        &self,
+        kernel: &K,
+        f: &Fields<'_, D>,
+        pass: &P,
+        out: &mut [(u32, P::Out)],
+    ) {
+        out.par_iter_mut()
+            .with_min_len(MIN_LEN)
+            .for_each(|(i, o)| self.gather(kernel, f, pass, *i as usize, o));
+    }
+
     /// [`CellList::run_pass`] in consecutive blocks of `buf.len()` particles, so
     /// that a pass with a large output type needs no per-particle output array:
     /// each block is computed in parallel into `buf`, then handed to

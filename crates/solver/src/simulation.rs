@@ -101,8 +101,8 @@ pub struct Simulation<D: Dim, K: Kernel, T: Term<D>> {
     /// Whether `frozen` belongs to the current step (no combined evaluation since).
     frozen_current: bool,
     rates_valid: bool,
-    wall_out: Vec<WallState<D>>,
-    /// Index and state of every wall particle from the latest wall pre-pass.
+    /// Index and state of every wall particle from the latest wall pre-pass
+    /// (the indices listed anew with each neighbour list).
     wall_states: Vec<(u32, WallState<D>)>,
     renorm_out: Vec<RenormalisationOut<D>>,
     rebuilt_mid_step: bool,
@@ -202,11 +202,6 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
             frozen: RateArray::new(evolved),
             frozen_current: false,
             rates_valid: false,
-            wall_out: if config.wall.is_some() {
-                vec![WallState::default(); PREPASS_BLOCK.min(n.max(1))]
-            } else {
-                Vec::new()
-            },
             wall_states: Vec::new(),
             renorm_out: if needs.any(Needs::RENORMALISATION) {
                 vec![Default::default(); PREPASS_BLOCK.min(n.max(1))]
@@ -350,13 +345,22 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         self.wall_pass();
     }
 
-    /// Builds the Verlet list and marks which wall particles have a fluid particle
-    /// in it (the wall pre-pass skips the others; no marks without walls).
+    /// Builds the Verlet list, lists the wall particles and marks which of them
+    /// have a fluid particle in the list (the wall pre-pass skips the others'
+    /// sums; no list and no marks without walls).
     fn build_list(&mut self) {
         self.cells.build_list(&self.state.x);
         if self.config.wall.is_none() {
             return;
         }
+        self.wall_states.clear();
+        let walls = self
+            .kind
+            .iter()
+            .enumerate()
+            .filter(|(_, k)| **k == Kind::Wall);
+        self.wall_states
+            .extend(walls.map(|(i, _)| (i as u32, WallState::default())));
         self.near_fluid.resize(self.kind.len(), true);
         let (cells, kind) = (&self.cells, &self.kind);
         self.near_fluid
@@ -392,20 +396,10 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         let Some(wall) = self.config.wall else { return };
         let t0 = Instant::now();
         // The pass reads the fluid's p, ρ and u and gives the walls' ones: its
-        // results are gathered block by block with their index, then stored.
-        let mut buf = std::mem::take(&mut self.wall_out);
+        // results go into the list of wall particles, then into the fields.
         let mut states = std::mem::take(&mut self.wall_states);
-        states.clear();
-        let kind = &self.kind;
         let f = self.fields();
-        self.cells
-            .run_pass_blocks(&self.kernel, &f, &wall, &mut buf, |start, out| {
-                let walls = out
-                    .iter()
-                    .enumerate()
-                    .filter(|(k, _)| kind[start + k] == Kind::Wall);
-                states.extend(walls.map(|(k, w)| ((start + k) as u32, *w)));
-            });
+        self.cells.run_pass_on(&self.kernel, &f, &wall, &mut states);
         self.u_visc
             .par_iter_mut()
             .zip(self.state.u.par_iter())
@@ -417,7 +411,6 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
             self.state.rho[i] = w.rho;
             self.u_visc[i] = w.u_ghost;
         }
-        self.wall_out = buf;
         self.wall_states = states;
         self.timers.walls += t0.elapsed();
     }
