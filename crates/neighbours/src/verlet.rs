@@ -9,6 +9,7 @@
 
 use crate::CellList;
 use sph_core::{Dim, Vector};
+use std::mem::MaybeUninit;
 
 /// One stored neighbour of particle i.
 trait Entry: Copy + Send + Sync + Default {
@@ -102,18 +103,20 @@ impl<D: Dim> CellList<D> {
     ) {
         let r2max = self.radius * self.radius;
         let xi = x[i];
-        let mut js = [0usize; SWEEP_BLOCK];
-        let mut rs = [D::V::default(); SWEEP_BLOCK];
-        let mut r2s = [0.0f64; SWEEP_BLOCK];
+        // Left uninitialised: zeroing the 2 KB of buffers for every particle's
+        // sweep cost 6 % of a plain WCSPH step.
+        let mut js = [const { MaybeUninit::<usize>::uninit() }; SWEEP_BLOCK];
+        let mut rs = [const { MaybeUninit::<D::V>::uninit() }; SWEEP_BLOCK];
+        let mut r2s = [const { MaybeUninit::<f64>::uninit() }; SWEEP_BLOCK];
         for (b, block) in entries.chunks(SWEEP_BLOCK).enumerate() {
             let mut n = 0;
             // Appends neighbour j at separation r; the end advances only for a kept
             // neighbour within the support.
             let mut append = |j: usize, r: D::V| {
                 let r2 = r.norm2();
-                js[n] = j;
-                rs[n] = r;
-                r2s[n] = r2;
+                js[n].write(j);
+                rs[n].write(r);
+                r2s[n].write(r2);
                 n += (keep(j) & (r2 < r2max)) as usize;
             };
             if self.list_shift.is_empty() {
@@ -130,7 +133,16 @@ impl<D: Dim> CellList<D> {
                 }
             }
             for k in 0..n {
-                f(js[k], rs[k], r2s[k]);
+                // SAFETY: slot k < n was written in this block: the end n
+                // advances only past a slot that `append` has just written.
+                let (j, r, r2) = unsafe {
+                    (
+                        js[k].assume_init(),
+                        rs[k].assume_init(),
+                        r2s[k].assume_init(),
+                    )
+                };
+                f(j, r, r2);
             }
         }
     }
