@@ -6,14 +6,13 @@ use sph_core::{
     permute_in_place, retain_mask, Aux, Derived, Dim, Eos, EquationOfState, EvalMode, Evolved,
     Fields, Kind, Needs, Parts, RateArray, RatePair, Rates, Shaped, State, System, Term, Vector,
 };
-use sph_diffusion::{DensityFilter, Mls, Shepard};
 use sph_kernels::Kernel;
 use sph_neighbours::{BuildError, CellList, Grid};
-use sph_shifting::{
-    DeltaPlus, DeltaPlusParams, FreeSurfaceDetection, FreeSurfacePass, SurfaceRegion,
-};
-use sph_terms::{AdamiWall, Renormalisation, RenormalisationOut, WallState};
+use sph_shifting::{DeltaPlus, DeltaPlusParams, FreeSurfaceDetection, FreeSurfacePass};
+use sph_terms::{AdamiWall, RenormalisationOut, WallState};
 use std::time::{Duration, Instant};
+
+mod prepasses;
 
 /// Particles per block of the wall and renormalisation pre-passes (the size of
 /// their output buffers).
@@ -390,121 +389,6 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
             t: self.t,
             dt: self.dt,
         }
-    }
-
-    fn wall_pass(&mut self) {
-        let Some(wall) = self.config.wall else { return };
-        let t0 = Instant::now();
-        // The pass reads the fluid's p, ρ and u and gives the walls' ones: its
-        // results go into the list of wall particles, then into the fields.
-        let mut states = std::mem::take(&mut self.wall_states);
-        let f = self.fields();
-        self.cells.run_pass_on(&self.kernel, &f, &wall, &mut states);
-        self.u_visc
-            .par_iter_mut()
-            .zip(self.state.u.par_iter())
-            .with_min_len(4096)
-            .for_each(|(uv, u)| *uv = *u);
-        for &(i, w) in &states {
-            let i = i as usize;
-            self.state.p[i] = w.p;
-            self.state.rho[i] = w.rho;
-            self.u_visc[i] = w.u_ghost;
-        }
-        self.wall_states = states;
-        self.timers.walls += t0.elapsed();
-    }
-
-    fn renormalisation_pass(&mut self, needs: Needs) {
-        if !needs.any(Needs::RENORMALISATION) {
-            return;
-        }
-        let t0 = Instant::now();
-        let pass = Renormalisation { needs };
-        // The pass reads nothing of `aux`: it is held apart while the pass runs,
-        // and the results go there block by block.
-        let mut aux = std::mem::take(&mut self.aux);
-        let mut buf = std::mem::take(&mut self.renorm_out);
-        let f = self.fields();
-        self.cells
-            .run_pass_blocks(&self.kernel, &f, &pass, &mut buf, |start, out| {
-                RenormalisationOut::store(&mut aux, start, out)
-            });
-        self.aux = aux;
-        self.renorm_out = buf;
-        self.timers.renormalisation += t0.elapsed();
-    }
-
-    /// Free-surface flags (Marrone et al. 2010), the free-surface region (for a term
-    /// that reads it) and the δ⁺ shifting velocity, after the renormalisation
-    /// pre-pass. Wall entries are cleared: arrays are reordered between steps and
-    /// only fluid entries are written.
-    fn shifting_pass(&mut self, needs: Needs) {
-        if !needs.contains(Needs::FREE_SURFACE) {
-            return;
-        }
-        let t0 = Instant::now();
-        let n = self.len();
-        // Neither pass reads the field it writes: it leaves `aux` while the pass
-        // runs, so the results go straight into it.
-        let mut flags = std::mem::take(&mut self.aux.free_surface);
-        // Particles the pass decides without a scan keep this value.
-        let d = self.surface_pass.detection;
-        flags.clear();
-        flags.extend(
-            (0..n).map(|i| self.kind[i] == Kind::Fluid && self.aux.lambda[i] <= d.lambda_min),
-        );
-        self.cells
-            .run_pass(&self.kernel, &self.fields(), &self.surface_pass, &mut flags);
-        self.aux.free_surface = flags;
-        if needs.contains(Needs::SURFACE_REGION) {
-            let mut region = std::mem::take(&mut self.aux.surface_region);
-            region.clear();
-            region.resize(n, false);
-            self.cells
-                .run_pass(&self.kernel, &self.fields(), &SurfaceRegion, &mut region);
-            self.aux.surface_region = region;
-        }
-        if let Some(dp) = self.delta_plus {
-            let mut du = std::mem::take(&mut self.aux.delta_u);
-            du.clear();
-            du.resize(n, D::V::ZERO);
-            self.cells
-                .run_pass(&self.kernel, &self.fields(), &dp, &mut du);
-            self.aux.delta_u = du;
-        }
-        self.timers.shifting += t0.elapsed();
-    }
-
-    /// Replaces the density of every fluid particle by its Shepard or MLS
-    /// interpolation (between steps), then applies the pressure closure. Wall
-    /// particles enter with the state of the latest wall pre-pass.
-    pub fn reinitialise_density(&mut self, filter: DensityFilter) {
-        self.begin_step();
-        let eos = self.config.eos;
-        self.derived
-            .update(&self.state.rho, &self.state.p, &self.state.m, &eos);
-        let mut out = std::mem::take(&mut self.filter_out);
-        out.resize(self.len(), 0.0);
-        let f = self.fields();
-        match filter {
-            DensityFilter::Shepard => self.cells.run_pass(&self.kernel, &f, &Shepard, &mut out),
-            DensityFilter::Mls => self.cells.run_pass(&self.kernel, &f, &Mls, &mut out),
-        }
-        let kind = &self.kind;
-        self.state
-            .rho
-            .par_iter_mut()
-            .zip(out.par_iter())
-            .enumerate()
-            .with_min_len(4096)
-            .for_each(|(i, (rho, new))| {
-                if kind[i] == Kind::Fluid {
-                    *rho = *new;
-                }
-            });
-        self.filter_out = out;
-        self.state_changed();
     }
 
     /// The fused pair pass alone: the rates from the current fields and the
