@@ -207,6 +207,12 @@ fn print_one(scene: &str, scheme: &str, rows: &Rows, steps: usize, warmup: f64) 
                 .map_or("n/a".to_string(), |b| format!("{b:.0}"))
         );
     }
+    for (t, r) in rows.iter().filter(|(t, _)| *t > 1) {
+        println!(
+            "pair pass on {t} threads: {} parts, then {} seam tasks; estimated speedup {:.2} (list entries as work)",
+            r.scatter_first_phase_tasks, r.scatter_second_phase_tasks, r.scatter_modelled_speedup
+        );
+    }
     if rows.len() > 1 {
         let (t1, r1) = &rows[0];
         let (tn, rn) = &rows[rows.len() - 1];

@@ -23,6 +23,20 @@ pub(crate) enum Plan {
     Ring(usize),
 }
 
+/// How a parallel scatter pass is cut ([`CellList::scatter_summary`]).
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct ScatterSummary {
+    /// Threads of the pool it was planned for.
+    pub threads: usize,
+    /// Tasks of the first phase (1: serial).
+    pub first_phase_tasks: usize,
+    /// Tasks of the second phase, the seams.
+    pub second_phase_tasks: usize,
+    /// Serial work over the estimated time of the two phases, the work of a
+    /// task taken as its list entries and each task run by the first idle thread.
+    pub modelled_speedup: f64,
+}
+
 impl<D: Dim> CellList<D> {
     /// Runs `pass` for every active particle: gathers its neighbours, evaluates the
     /// kernel once per pair, and writes `out[i]`. This is the one neighbour loop of
@@ -223,6 +237,76 @@ impl<D: Dim> CellList<D> {
         }
     }
 
+    /// How the scatter pass over the current list runs on the threads of the
+    /// current pool: tasks per phase and the speedup its plan is estimated to
+    /// give, list entries taken as the work (`None` without a list).
+    pub fn scatter_summary(&self) -> Option<ScatterSummary> {
+        if !self.list_valid {
+            return None;
+        }
+        let n = self.list_reach.len();
+        let threads = rayon::current_num_threads();
+        let st = self.work_prefix();
+        let total = st[n] as u64;
+        let fresh;
+        let plan = match &self.list_plan {
+            Some((t, plan)) if *t == threads => plan,
+            _ => {
+                fresh = self.scatter_plan(n);
+                &fresh
+            }
+        };
+        let (first, second, cost) = match plan {
+            Plan::Serial => (1, 0, total),
+            Plan::Linear(p) => {
+                let work = |r: Range<usize>| (st[r.end] - st[r.start]) as u64;
+                (p.parts(), p.groups(), p.cost(threads, work))
+            }
+            // Parts of equal entries, seams of 2b particles: not modelled.
+            &Plan::Ring(parts) => (parts, parts, total.div_ceil(threads.min(parts) as u64)),
+        };
+        Some(ScatterSummary {
+            threads,
+            first_phase_tasks: first,
+            second_phase_tasks: second,
+            modelled_speedup: total as f64 / cost.max(1) as f64,
+        })
+    }
+
+    /// Plans the scatter passes over the current list for the threads of the
+    /// current pool with the work of the particles `swept` selects alone: a
+    /// pass that skips a particle ([`PairScatter::sweeps`]) spends nothing on
+    /// its entries (in a tank the wall particles, most of the set in 3D).
+    /// Until the next list build; without it every particle's entries count.
+    pub fn plan_scatter(&mut self, swept: impl Fn(usize) -> bool) {
+        if !self.list_valid {
+            return;
+        }
+        let n = self.list_reach.len();
+        let mut work = std::mem::take(&mut self.list_work);
+        work.clear();
+        work.push(0);
+        let mut sum = 0u32;
+        for i in 0..n {
+            if swept(i) {
+                sum += self.list_start[i + 1] - self.list_start[i];
+            }
+            work.push(sum);
+        }
+        self.list_work = work;
+        self.list_plan = Some((rayon::current_num_threads(), self.scatter_plan(n)));
+    }
+
+    /// The running sum of work per particle the plans use (`list_work`, or the
+    /// list's entry starts).
+    fn work_prefix(&self) -> &[u32] {
+        if self.list_work.len() == self.list_start.len() {
+            &self.list_work
+        } else {
+            &self.list_start
+        }
+    }
+
     /// Parts of a scatter pass over `n` particles (1: serial): at most four per
     /// thread, each of at least 512 particles (at least four times the ring
     /// spread for a periodic set, see [`CellList::run_pair_scatter`]).
@@ -252,11 +336,19 @@ impl<D: Dim> CellList<D> {
             return Plan::Serial;
         }
         // The number of parts whose plan is estimated fastest, the work of a
-        // particle range taken as its list entries.
-        let st = &self.list_start;
+        // particle range taken as the list entries of its swept particles.
+        let st = self.work_prefix();
         let work = |r: Range<usize>| (st[r.end] - st[r.start]) as u64;
+        // Each part count twice: cuts balanced by all entries, and cuts that
+        // leave every first phase about the same work after its seam.
         let plan = (2..=parts)
-            .map(|p| LinearPlan::new(st, &self.list_reach, self.max_offset, p))
+            .flat_map(|p| {
+                let even = LinearPlan::new(st, &self.list_reach, self.max_offset, p);
+                let seam = even.mean_seam(work);
+                let fair =
+                    LinearPlan::with_seam_work(st, &self.list_reach, self.max_offset, p, seam);
+                [even, fair]
+            })
             .min_by_key(|p| p.cost(threads, work))
             .expect("at least two parts");
         Plan::Linear(plan)

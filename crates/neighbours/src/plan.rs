@@ -41,6 +41,20 @@ impl LinearPlan {
     /// per-particle reach `reach` (n), whose entries lie within `spread` of their
     /// particle, in `parts` parts (2 ≤ parts ≤ [`MAX_PARTS`]).
     pub(crate) fn new(start: &[u32], reach: &[u32], spread: usize, parts: usize) -> Self {
+        Self::with_seam_work(start, reach, spread, parts, 0)
+    }
+
+    /// As [`LinearPlan::new`], with the cuts placed for seams of `seam` list
+    /// entries each: cut p at p (T + seam)/parts entries of the T in all, so that
+    /// every part's first phase holds about the same work when each but the last
+    /// gives `seam` of its entries to the second phase.
+    pub(crate) fn with_seam_work(
+        start: &[u32],
+        reach: &[u32],
+        spread: usize,
+        parts: usize,
+        seam: u64,
+    ) -> Self {
         let n = reach.len();
         debug_assert!((2..=MAX_PARTS).contains(&parts) && start.len() == n + 1);
         let mut plan = LinearPlan {
@@ -50,10 +64,10 @@ impl LinearPlan {
             groups: 0,
             group: [(0, 0); MAX_PARTS],
         };
-        let total = start[n] as usize;
+        let total = start[n] as u64;
         plan.cut[0] = 0;
         for p in 1..parts {
-            let target = (total * p / parts) as u32;
+            let target = ((total + seam) * p as u64 / parts as u64).min(total) as u32;
             plan.cut[p] = start[..n].partition_point(|&s| s < target);
         }
         // The write range of the current second-phase task ends at `top`.
@@ -90,20 +104,25 @@ impl LinearPlan {
     }
 
     /// An estimate of the time of the plan on `threads` threads, with `work(r)`
-    /// the work of particle range r: per phase the larger of its largest task
-    /// and its total over the threads.
+    /// the work of particle range r: per phase the makespan of its tasks taken in
+    /// order, each by the thread that falls idle first (as work stealing runs
+    /// them; three equal tasks on two threads take two tasks' time, not 1.5).
     pub(crate) fn cost(&self, threads: usize, work: impl Fn(Range<usize>) -> u64) -> u64 {
-        let phase = |tasks: &mut dyn Iterator<Item = u64>| {
-            let (mut most, mut sum) = (0u64, 0u64);
-            for t in tasks {
-                most = most.max(t);
-                sum += t;
-            }
-            most.max(sum.div_ceil(threads as u64))
-        };
-        let first = phase(&mut (0..self.parts).map(|p| work(self.first(p))));
-        let second = phase(&mut (0..self.groups).map(|g| self.seams(g).map(&work).sum()));
+        let first = makespan(threads, (0..self.parts).map(|p| work(self.first(p))));
+        let second = makespan(
+            threads,
+            (0..self.groups).map(|g| self.seams(g).map(&work).sum()),
+        );
         first + second
+    }
+
+    /// The mean work of the seams (0 without seams).
+    pub(crate) fn mean_seam(&self, work: impl Fn(Range<usize>) -> u64) -> u64 {
+        let seams = (0..self.parts - 1).filter(|&p| self.seam[p] < self.cut[p + 1]);
+        let (count, sum) = seams.fold((0u64, 0u64), |(c, s), p| {
+            (c + 1, s + work(self.seam[p]..self.cut[p + 1]))
+        });
+        sum.checked_div(count).unwrap_or(0)
     }
 
     /// Number of parts (tasks of the first phase).
@@ -126,6 +145,18 @@ impl LinearPlan {
         let (a, b) = self.group[g];
         (a..=b).map(|p| self.seam[p]..self.cut[p + 1])
     }
+}
+
+/// The time of `tasks` (at most [`MAX_PARTS`]) taken in order, each by the
+/// least loaded of `threads` threads.
+fn makespan(threads: usize, tasks: impl Iterator<Item = u64>) -> u64 {
+    let mut load = [0u64; MAX_PARTS];
+    let load = &mut load[..threads.clamp(1, MAX_PARTS)];
+    for w in tasks {
+        let idle = load.iter_mut().min().expect("at least one thread");
+        *idle += w;
+    }
+    load.iter().copied().max().unwrap_or(0)
 }
 
 #[cfg(test)]
@@ -194,6 +225,36 @@ mod tests {
             }
             prop_assert!(runs.iter().all(|&r| r == 1), "every particle runs exactly once");
         }
+    }
+
+    #[test]
+    fn a_phase_takes_the_time_of_its_busiest_thread() {
+        // Three equal tasks on two threads: one thread runs two of them.
+        assert_eq!(makespan(2, [10, 10, 10].into_iter()), 20);
+        assert_eq!(makespan(3, [10, 10, 10].into_iter()), 10);
+        // Taken in order, each by the least loaded thread.
+        assert_eq!(makespan(2, [5, 3, 3, 5].into_iter()), 10);
+        assert_eq!(makespan(1, [5, 3].into_iter()), 8);
+        assert_eq!(makespan(2, std::iter::empty()), 0);
+    }
+
+    #[test]
+    fn cuts_for_the_seams_even_out_the_first_phases() {
+        // 4000 particles of one entry each, reach 100: with cuts at equal entries
+        // the last part has no seam and the longest first phase; cuts that allow
+        // for the seams give every first phase 925 particles.
+        let n = 4000;
+        let start: Vec<u32> = (0..=n as u32).collect();
+        let reach: Vec<u32> = (0..n).map(|i| (i + 100).min(n - 1) as u32).collect();
+        let work = |r: Range<usize>| r.len() as u64;
+        let even = LinearPlan::new(&start, &reach, 100, 4);
+        assert_eq!(even.mean_seam(work), 100);
+        assert_eq!(even.first(3), 3000..4000);
+        let fair = LinearPlan::with_seam_work(&start, &reach, 100, 4, 100);
+        for p in 0..4 {
+            assert_eq!(fair.first(p).len(), 925, "part {p}");
+        }
+        assert!(fair.cost(2, work) < even.cost(2, work));
     }
 
     #[test]

@@ -292,6 +292,7 @@ impl<D: Dim> CellList<D> {
         self.max_offset = max_offset;
         self.ring_offset = ring_offset;
         self.list_valid = true;
+        self.list_work.clear();
         self.list_plan = Some((rayon::current_num_threads(), self.scatter_plan(n)));
     }
 

@@ -321,6 +321,13 @@ pub struct BenchResult {
     pub neighbour_builds: usize,
     /// Mean Verlet-list entries per particle (neighbours within the support plus skin).
     pub mean_list_entries: f64,
+    /// Tasks of the first phase of the scatter pair pass over the last list (1: serial).
+    pub scatter_first_phase_tasks: usize,
+    /// Tasks of its second phase (the seams between the first phase's parts).
+    pub scatter_second_phase_tasks: usize,
+    /// The speedup its plan is estimated to give over one thread, list entries
+    /// taken as the work (`sph_neighbours::ScatterSummary`).
+    pub scatter_modelled_speedup: f64,
     /// Simulated time at the end of the timed steps.
     pub simulated_time: f64,
     /// Simulated time advanced during the timed steps.
@@ -439,6 +446,7 @@ fn bench_with<D: Dim, K: Kernel>(
             }
         });
         let seconds = t0.elapsed().as_secs_f64();
+        let plan = pool.install(|| sim.cells.scatter_summary());
         let evals = sim.evaluations - e0;
         let n = sim.len();
         let tm = &sim.timers;
@@ -463,6 +471,9 @@ fn bench_with<D: Dim, K: Kernel>(
                 rhs_evaluations: evals,
                 neighbour_builds: sim.cells.builds() - b0,
                 mean_list_entries: sim.cells.list_len() as f64 / n as f64,
+                scatter_first_phase_tasks: plan.map_or(1, |p| p.first_phase_tasks),
+                scatter_second_phase_tasks: plan.map_or(0, |p| p.second_phase_tasks),
+                scatter_modelled_speedup: plan.map_or(1.0, |p| p.modelled_speedup),
                 seconds,
                 particle_steps_per_second: n as f64 * steps as f64 / seconds,
                 rhs_evaluations_per_second: evals as f64 / seconds,
