@@ -184,9 +184,12 @@ pub struct CellList<D: Dim> {
     pub(crate) list_reach: Vec<u32>,
     /// The scatter plan of the current list for a thread count, made by the build.
     pub(crate) list_plan: Option<(usize, crate::pass::Plan)>,
-    /// Running sum of the list entries of the particles a scatter pass sweeps
-    /// (n + 1 values, [`CellList::plan_scatter`]); empty: those of every particle.
-    pub(crate) list_work: Vec<u32>,
+    /// The particles a scatter pass sweeps, one bit each ([`CellList::plan_scatter`]);
+    /// empty: every particle.
+    pub(crate) swept_bits: Vec<u64>,
+    /// Running sum of the list entries of the swept particles at the start of
+    /// each block of 64 particles, and at n.
+    pub(crate) swept_blocks: Vec<u32>,
     /// Layout of the next single-sweep build (`crate::verlet`), from the last build.
     pub(crate) list_parts: Vec<ListPart>,
     /// Sweeps of the cells the last list build took (1, or 2 when it counted first).
@@ -219,7 +222,8 @@ impl<D: Dim> CellList<D> {
             ring_offset: 0,
             list_reach: Vec::new(),
             list_plan: None,
-            list_work: Vec::new(),
+            swept_bits: Vec::new(),
+            swept_blocks: Vec::new(),
             list_parts: Vec::new(),
             list_sweeps: 0,
             shifts: [D::V::ZERO; 27],

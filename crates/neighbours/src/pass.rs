@@ -1,6 +1,6 @@
 //! The pair loop: executes a [`PairPass`] over all particles in parallel.
 
-use crate::plan::{LinearPlan, MAX_PARTS, MIN_PART};
+use crate::plan::{LinearPlan, Prefix, MAX_PARTS, MIN_PART};
 use crate::CellList;
 use rayon::prelude::*;
 use sph_core::{Dim, Fields, PairGeom, PairPass, PairScatter};
@@ -21,6 +21,70 @@ pub(crate) enum Plan {
     Serial,
     Linear(LinearPlan),
     Ring(usize),
+}
+
+/// The work of a list's particles for a scatter plan: every particle's entries,
+/// or those of the swept particles alone, kept as one bit per particle and a
+/// running sum per block of 64 (0.19 B per particle).
+enum Work<'a> {
+    All(&'a [u32]),
+    Swept {
+        start: &'a [u32],
+        bits: &'a [u64],
+        blocks: &'a [u32],
+    },
+}
+
+impl Prefix for Work<'_> {
+    fn at(&self, i: usize) -> u64 {
+        match *self {
+            Work::All(start) => start[i] as u64,
+            Work::Swept {
+                start,
+                bits,
+                blocks,
+            } => {
+                let b = i / 64;
+                let mut sum = blocks[b];
+                for k in 64 * b..i {
+                    if bits[b] >> (k % 64) & 1 == 1 {
+                        sum += start[k + 1] - start[k];
+                    }
+                }
+                sum as u64
+            }
+        }
+    }
+    fn len(&self) -> usize {
+        match *self {
+            Work::All(start) | Work::Swept { start, .. } => start.len() - 1,
+        }
+    }
+}
+
+/// The bits and block sums of [`Work::Swept`] for the list with entry starts
+/// `start` and the particles `swept` selects.
+fn fill_swept(
+    start: &[u32],
+    swept: impl Fn(usize) -> bool,
+    bits: &mut Vec<u64>,
+    blocks: &mut Vec<u32>,
+) {
+    let n = start.len() - 1;
+    bits.clear();
+    bits.resize(n.div_ceil(64), 0);
+    blocks.clear();
+    let mut sum = 0u32;
+    for i in 0..n {
+        if i % 64 == 0 {
+            blocks.push(sum);
+        }
+        if swept(i) {
+            bits[i / 64] |= 1 << (i % 64);
+            sum += start[i + 1] - start[i];
+        }
+    }
+    blocks.push(sum);
 }
 
 /// How a parallel scatter pass is cut ([`CellList::scatter_summary`]).
@@ -247,7 +311,7 @@ impl<D: Dim> CellList<D> {
         let n = self.list_reach.len();
         let threads = rayon::current_num_threads();
         let st = self.work_prefix();
-        let total = st[n] as u64;
+        let total = st.at(n);
         let fresh;
         let plan = match &self.list_plan {
             Some((t, plan)) if *t == threads => plan,
@@ -258,10 +322,7 @@ impl<D: Dim> CellList<D> {
         };
         let (first, second, cost) = match plan {
             Plan::Serial => (1, 0, total),
-            Plan::Linear(p) => {
-                let work = |r: Range<usize>| (st[r.end] - st[r.start]) as u64;
-                (p.parts(), p.groups(), p.cost(threads, work))
-            }
+            Plan::Linear(p) => (p.parts(), p.groups(), p.cost(threads, |r| st.work(r))),
             // Parts of equal entries, seams of 2b particles: not modelled.
             &Plan::Ring(parts) => (parts, parts, total.div_ceil(threads.min(parts) as u64)),
         };
@@ -283,27 +344,25 @@ impl<D: Dim> CellList<D> {
             return;
         }
         let n = self.list_reach.len();
-        let mut work = std::mem::take(&mut self.list_work);
-        work.clear();
-        work.push(0);
-        let mut sum = 0u32;
-        for i in 0..n {
-            if swept(i) {
-                sum += self.list_start[i + 1] - self.list_start[i];
-            }
-            work.push(sum);
-        }
-        self.list_work = work;
+        fill_swept(
+            &self.list_start,
+            swept,
+            &mut self.swept_bits,
+            &mut self.swept_blocks,
+        );
         self.list_plan = Some((rayon::current_num_threads(), self.scatter_plan(n)));
     }
 
-    /// The running sum of work per particle the plans use (`list_work`, or the
-    /// list's entry starts).
-    fn work_prefix(&self) -> &[u32] {
-        if self.list_work.len() == self.list_start.len() {
-            &self.list_work
+    /// The running sum of work per particle the plans use.
+    fn work_prefix(&self) -> Work<'_> {
+        if self.swept_blocks.len() == self.list_reach.len().div_ceil(64) + 1 {
+            Work::Swept {
+                start: &self.list_start,
+                bits: &self.swept_bits,
+                blocks: &self.swept_blocks,
+            }
         } else {
-            &self.list_start
+            Work::All(&self.list_start)
         }
     }
 
@@ -338,15 +397,15 @@ impl<D: Dim> CellList<D> {
         // The number of parts whose plan is estimated fastest, the work of a
         // particle range taken as the list entries of its swept particles.
         let st = self.work_prefix();
-        let work = |r: Range<usize>| (st[r.end] - st[r.start]) as u64;
+        let work = |r: Range<usize>| st.work(r);
         // Each part count twice: cuts balanced by all entries, and cuts that
         // leave every first phase about the same work after its seam.
         let plan = (2..=parts)
             .flat_map(|p| {
-                let even = LinearPlan::new(st, &self.list_reach, self.max_offset, p);
+                let even = LinearPlan::new(&st, &self.list_reach, self.max_offset, p);
                 let seam = even.mean_seam(work);
                 let fair =
-                    LinearPlan::with_seam_work(st, &self.list_reach, self.max_offset, p, seam);
+                    LinearPlan::with_seam_work(&st, &self.list_reach, self.max_offset, p, seam);
                 [even, fair]
             })
             .min_by_key(|p| p.cost(threads, work))
@@ -405,5 +464,35 @@ fn geometry<D: Dim, K: Kernel>(kernel: &K, i: usize, j: usize, r_ij: D::V, r2: f
         r,
         w,
         grad_w: r_ij * s,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #[test]
+        fn the_swept_work_is_the_running_sum_of_the_swept_entries(
+            cells in proptest::collection::vec((0u32..50, any::<bool>()), 0..300)
+        ) {
+            let n = cells.len();
+            let mut start = vec![0u32];
+            for &(c, _) in &cells {
+                start.push(start.last().unwrap() + c);
+            }
+            let (mut bits, mut blocks) = (Vec::new(), Vec::new());
+            fill_swept(&start, |i| cells[i].1, &mut bits, &mut blocks);
+            let w = Work::Swept { start: &start, bits: &bits, blocks: &blocks };
+            prop_assert_eq!(w.len(), n);
+            let mut brute = 0u64;
+            for i in 0..=n {
+                prop_assert_eq!(w.at(i), brute, "particle {}", i);
+                if i < n && cells[i].1 {
+                    brute += cells[i].0 as u64;
+                }
+            }
+        }
     }
 }

@@ -23,6 +23,42 @@ pub(crate) const MAX_PARTS: usize = 64;
 /// Fewest particles per part of a parallel scatter pass.
 pub(crate) const MIN_PART: usize = 512;
 
+/// The running sum of the work of a list's particles: `at(i)` is the work of
+/// particles 0..i, for i ≤ `len()`.
+pub(crate) trait Prefix {
+    /// Work of particles 0..i.
+    fn at(&self, i: usize) -> u64;
+    /// Number of particles n.
+    fn len(&self) -> usize;
+    /// Work of the particles of r.
+    fn work(&self, r: Range<usize>) -> u64 {
+        self.at(r.end) - self.at(r.start)
+    }
+    /// The first particle i < n with at(i) ≥ target (n if none).
+    fn first_at_least(&self, target: u64) -> usize {
+        let (mut lo, mut hi) = (0, self.len());
+        while lo < hi {
+            let mid = lo + (hi - lo) / 2;
+            if self.at(mid) < target {
+                lo = mid + 1;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
+    }
+}
+
+/// Entry starts (n + 1 of them): the work of a particle is its list entries.
+impl Prefix for [u32] {
+    fn at(&self, i: usize) -> u64 {
+        self[i] as u64
+    }
+    fn len(&self) -> usize {
+        <[u32]>::len(self) - 1
+    }
+}
+
 /// The two phases of a parallel scatter pass over particles 0..n.
 #[derive(Clone, Debug)]
 pub(crate) struct LinearPlan {
@@ -37,10 +73,15 @@ pub(crate) struct LinearPlan {
 }
 
 impl LinearPlan {
-    /// The plan for the list with entry starts `start` (n + 1 of them) and
-    /// per-particle reach `reach` (n), whose entries lie within `spread` of their
-    /// particle, in `parts` parts (2 ≤ parts ≤ [`MAX_PARTS`]).
-    pub(crate) fn new(start: &[u32], reach: &[u32], spread: usize, parts: usize) -> Self {
+    /// The plan for the list whose particles have the running sum of work
+    /// `start` and the reach `reach` (n), whose entries lie within `spread` of
+    /// their particle, in `parts` parts (2 ≤ parts ≤ [`MAX_PARTS`]).
+    pub(crate) fn new(
+        start: &(impl Prefix + ?Sized),
+        reach: &[u32],
+        spread: usize,
+        parts: usize,
+    ) -> Self {
         Self::with_seam_work(start, reach, spread, parts, 0)
     }
 
@@ -49,14 +90,14 @@ impl LinearPlan {
     /// every part's first phase holds about the same work when each but the last
     /// gives `seam` of its entries to the second phase.
     pub(crate) fn with_seam_work(
-        start: &[u32],
+        start: &(impl Prefix + ?Sized),
         reach: &[u32],
         spread: usize,
         parts: usize,
         seam: u64,
     ) -> Self {
         let n = reach.len();
-        debug_assert!((2..=MAX_PARTS).contains(&parts) && start.len() == n + 1);
+        debug_assert!((2..=MAX_PARTS).contains(&parts) && start.len() == n);
         let mut plan = LinearPlan {
             parts,
             cut: [n; MAX_PARTS + 1],
@@ -64,11 +105,11 @@ impl LinearPlan {
             groups: 0,
             group: [(0, 0); MAX_PARTS],
         };
-        let total = start[n] as u64;
+        let total = start.at(n);
         plan.cut[0] = 0;
         for p in 1..parts {
-            let target = ((total + seam) * p as u64 / parts as u64).min(total) as u32;
-            plan.cut[p] = start[..n].partition_point(|&s| s < target);
+            let target = ((total + seam) * p as u64 / parts as u64).min(total);
+            plan.cut[p] = start.first_at_least(target);
         }
         // The write range of the current second-phase task ends at `top`.
         let mut top = None;
@@ -210,7 +251,7 @@ mod tests {
         #[test]
         fn the_tasks_of_a_phase_never_write_one_particle((start, reach, spread, parts) in lists()) {
             let n = reach.len();
-            let plan = LinearPlan::new(&start, &reach, spread, parts);
+            let plan = LinearPlan::new(&start[..], &reach, spread, parts);
             let mut runs = vec![0u32; n];
             let mut owner = vec![None; n];
             for p in 0..plan.parts() {
@@ -247,10 +288,10 @@ mod tests {
         let start: Vec<u32> = (0..=n as u32).collect();
         let reach: Vec<u32> = (0..n).map(|i| (i + 100).min(n - 1) as u32).collect();
         let work = |r: Range<usize>| r.len() as u64;
-        let even = LinearPlan::new(&start, &reach, 100, 4);
+        let even = LinearPlan::new(&start[..], &reach, 100, 4);
         assert_eq!(even.mean_seam(work), 100);
         assert_eq!(even.first(3), 3000..4000);
-        let fair = LinearPlan::with_seam_work(&start, &reach, 100, 4, 100);
+        let fair = LinearPlan::with_seam_work(&start[..], &reach, 100, 4, 100);
         for p in 0..4 {
             assert_eq!(fair.first(p).len(), 925, "part {p}");
         }
@@ -267,7 +308,7 @@ mod tests {
         let reach: Vec<u32> = (0..n)
             .map(|i| (i + if i < 1000 { 1000 } else { 10 }).min(n - 1) as u32)
             .collect();
-        let plan = LinearPlan::new(&start, &reach, 1000, 4);
+        let plan = LinearPlan::new(&start[..], &reach, 1000, 4);
         assert_eq!(plan.first(0), 0..0);
         assert_eq!(plan.first(1), 1000..1990);
         assert_eq!(plan.first(2), 2000..2990);

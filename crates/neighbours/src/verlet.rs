@@ -292,7 +292,8 @@ impl<D: Dim> CellList<D> {
         self.max_offset = max_offset;
         self.ring_offset = ring_offset;
         self.list_valid = true;
-        self.list_work.clear();
+        self.swept_bits.clear();
+        self.swept_blocks.clear();
         self.list_plan = Some((rayon::current_num_threads(), self.scatter_plan(n)));
     }
 
