@@ -4,6 +4,10 @@ use std::path::Path;
 use std::process::Command;
 
 fn bench(scheme: &str) -> serde_json::Value {
+    bench_on(scheme, "1")
+}
+
+fn bench_on(scheme: &str, threads: &str) -> serde_json::Value {
     let out = Command::new(env!("CARGO_BIN_EXE_sph"))
         .current_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."))
         .args([
@@ -13,7 +17,7 @@ fn bench(scheme: &str) -> serde_json::Value {
             "--set",
             "dx=0.02",
             "--threads",
-            "1",
+            threads,
             "--steps",
             "20",
             "--warmup",
@@ -75,4 +79,21 @@ fn bench_reports_stages_and_memory_per_particle() {
             );
         }
     }
+}
+
+#[test]
+fn bench_reports_the_plan_of_the_parallel_pair_pass() {
+    // One thread: serial. Two: parts in two phases and an estimated speedup
+    // between one and two (the dam break at dx 0.02 has 7 000 particles).
+    let one = bench_on("plain-wcsph", "1");
+    assert_eq!(one["scatter_first_phase_tasks"].as_u64(), Some(1), "{one}");
+    assert_eq!(one["scatter_second_phase_tasks"].as_u64(), Some(0), "{one}");
+    assert_eq!(one["scatter_modelled_speedup"].as_f64(), Some(1.0), "{one}");
+    let two = bench_on("plain-wcsph", "2");
+    assert!(
+        two["scatter_first_phase_tasks"].as_u64().unwrap() >= 2,
+        "{two}"
+    );
+    let s = two["scatter_modelled_speedup"].as_f64().unwrap();
+    assert!(s > 1.5 && s <= 2.0, "{two}");
 }
