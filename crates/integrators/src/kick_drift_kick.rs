@@ -29,8 +29,9 @@ pub fn step<D: Dim, S: System<D>>(
     }
     {
         let parts = sys.parts();
-        w0.snapshot_from(parts.state, parts.evolved);
-        prev.copy_from(parts.rates);
+        // Two copies at once (each a serial memcpy; on one thread, in turn).
+        let (state, rates, ev) = (&*parts.state, parts.rates, parts.evolved);
+        rayon::join(|| w0.snapshot_from(state, ev), || prev.copy_from(rates));
         let pr: &RateArray<D> = prev;
         apply(parts, w0, dt, true, |i| {
             let mut r = pr.get(i);

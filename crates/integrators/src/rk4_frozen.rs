@@ -27,8 +27,11 @@ pub fn step<D: Dim, S: System<D>>(sys: &mut S, dt: f64, w0: &mut State<D>, acc: 
     {
         let parts = sys.parts();
         let (ev, adv) = (parts.evolved, parts.advance);
-        w0.snapshot_from(parts.state, ev);
-        acc.snapshot_from(parts.state, ev);
+        let state = &*parts.state;
+        rayon::join(
+            || w0.snapshot_from(state, ev),
+            || acc.snapshot_from(state, ev),
+        );
         let (q, d) = (parts.rates, frozen(&parts));
         accumulate(acc, adv, ev, dt, |i| {
             d.get(i).add_scaled(&q.get(i), 1.0 / 6.0)
