@@ -184,8 +184,8 @@ pub struct CellList<D: Dim> {
     pub(crate) list_reach: Vec<u32>,
     /// The scatter plan of the current list for a thread count, made by the build.
     pub(crate) list_plan: Option<(usize, crate::pass::Plan)>,
-    /// The particles a scatter pass sweeps, one bit each ([`CellList::plan_scatter`]);
-    /// empty: every particle.
+    /// The particles a scatter pass sweeps, one bit each
+    /// ([`CellList::build_list_swept`]).
     pub(crate) swept_bits: Vec<u64>,
     /// Running sum of the list entries of the swept particles at the start of
     /// each block of 64 particles, and at n.

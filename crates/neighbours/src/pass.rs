@@ -5,6 +5,7 @@ use crate::CellList;
 use rayon::prelude::*;
 use sph_core::{Dim, Fields, PairGeom, PairPass, PairScatter};
 use sph_kernels::Kernel;
+use std::borrow::Cow;
 use std::ops::Range;
 
 /// Particles per rayon work item in a pair pass.
@@ -23,48 +24,34 @@ pub(crate) enum Plan {
     Ring(usize),
 }
 
-/// The work of a list's particles for a scatter plan: every particle's entries,
-/// or those of the swept particles alone, kept as one bit per particle and a
-/// running sum per block of 64 (0.19 B per particle).
-enum Work<'a> {
-    All(&'a [u32]),
-    Swept {
-        start: &'a [u32],
-        bits: &'a [u64],
-        blocks: &'a [u32],
-    },
+/// The work of a list's particles for a scatter plan: the list entries of the
+/// particles a pass sweeps, kept as one bit per particle and a running sum per
+/// block of 64 (0.19 B per particle).
+struct Work<'a> {
+    start: &'a [u32],
+    bits: &'a [u64],
+    blocks: &'a [u32],
 }
 
 impl Prefix for Work<'_> {
     fn at(&self, i: usize) -> u64 {
-        match *self {
-            Work::All(start) => start[i] as u64,
-            Work::Swept {
-                start,
-                bits,
-                blocks,
-            } => {
-                let b = i / 64;
-                let mut sum = blocks[b];
-                for k in 64 * b..i {
-                    if bits[b] >> (k % 64) & 1 == 1 {
-                        sum += start[k + 1] - start[k];
-                    }
-                }
-                sum as u64
+        let b = i / 64;
+        let mut sum = self.blocks[b];
+        for k in 64 * b..i {
+            if self.bits[b] >> (k % 64) & 1 == 1 {
+                sum += self.start[k + 1] - self.start[k];
             }
         }
+        sum as u64
     }
     fn len(&self) -> usize {
-        match *self {
-            Work::All(start) | Work::Swept { start, .. } => start.len() - 1,
-        }
+        self.start.len() - 1
     }
 }
 
-/// The bits and block sums of [`Work::Swept`] for the list with entry starts
-/// `start` and the particles `swept` selects.
-fn fill_swept(
+/// The bits and block sums of [`Work`] for the list with entry starts `start`
+/// and the particles `swept` selects.
+pub(crate) fn fill_swept(
     start: &[u32],
     swept: impl Fn(usize) -> bool,
     bits: &mut Vec<u64>,
@@ -97,7 +84,8 @@ pub struct ScatterSummary {
     /// Tasks of the second phase, the seams.
     pub second_phase_tasks: usize,
     /// Serial work over the estimated time of the two phases, the work of a
-    /// task taken as its list entries and each task run by the first idle thread.
+    /// task taken as the list entries of its swept particles and each task run
+    /// by the first idle thread.
     pub modelled_speedup: f64,
 }
 
@@ -249,15 +237,7 @@ impl<D: Dim> CellList<D> {
             "the scatter pass needs the current Verlet list of the set"
         );
         let n = f.x.len();
-        let fresh;
-        let plan = match &self.list_plan {
-            Some((threads, plan)) if *threads == rayon::current_num_threads() => plan,
-            _ => {
-                fresh = self.scatter_plan(n);
-                &fresh
-            }
-        };
-        match plan {
+        match &*self.current_plan(n) {
             Plan::Serial => self.scatter_range(kernel, f, pass, 0, n),
             Plan::Linear(plan) => {
                 (0..plan.parts()).into_par_iter().for_each(|p| {
@@ -303,7 +283,8 @@ impl<D: Dim> CellList<D> {
 
     /// How the scatter pass over the current list runs on the threads of the
     /// current pool: tasks per phase and the speedup its plan is estimated to
-    /// give, list entries taken as the work (`None` without a list).
+    /// give, the list entries of the swept particles taken as the work (`None`
+    /// without a list).
     pub fn scatter_summary(&self) -> Option<ScatterSummary> {
         if !self.list_valid {
             return None;
@@ -312,15 +293,7 @@ impl<D: Dim> CellList<D> {
         let threads = rayon::current_num_threads();
         let st = self.work_prefix();
         let total = st.at(n);
-        let fresh;
-        let plan = match &self.list_plan {
-            Some((t, plan)) if *t == threads => plan,
-            _ => {
-                fresh = self.scatter_plan(n);
-                &fresh
-            }
-        };
-        let (first, second, cost) = match plan {
+        let (first, second, cost) = match &*self.current_plan(n) {
             Plan::Serial => (1, 0, total),
             Plan::Linear(p) => (p.parts(), p.groups(), p.cost(threads, |r| st.work(r))),
             // Parts of equal entries, seams of 2b particles: not modelled.
@@ -334,35 +307,23 @@ impl<D: Dim> CellList<D> {
         })
     }
 
-    /// Plans the scatter passes over the current list for the threads of the
-    /// current pool with the work of the particles `swept` selects alone: a
-    /// pass that skips a particle ([`PairScatter::sweeps`]) spends nothing on
-    /// its entries (in a tank the wall particles, most of the set in 3D).
-    /// Until the next list build; without it every particle's entries count.
-    pub fn plan_scatter(&mut self, swept: impl Fn(usize) -> bool) {
-        if !self.list_valid {
-            return;
-        }
-        let n = self.list_reach.len();
-        fill_swept(
-            &self.list_start,
-            swept,
-            &mut self.swept_bits,
-            &mut self.swept_blocks,
-        );
-        self.list_plan = Some((rayon::current_num_threads(), self.scatter_plan(n)));
-    }
-
     /// The running sum of work per particle the plans use.
     fn work_prefix(&self) -> Work<'_> {
-        if self.swept_blocks.len() == self.list_reach.len().div_ceil(64) + 1 {
-            Work::Swept {
-                start: &self.list_start,
-                bits: &self.swept_bits,
-                blocks: &self.swept_blocks,
+        Work {
+            start: &self.list_start,
+            bits: &self.swept_bits,
+            blocks: &self.swept_blocks,
+        }
+    }
+
+    /// The plan the list build made, or a new one where the current pool has
+    /// another number of threads.
+    fn current_plan(&self, n: usize) -> Cow<'_, Plan> {
+        match &self.list_plan {
+            Some((threads, plan)) if *threads == rayon::current_num_threads() => {
+                Cow::Borrowed(plan)
             }
-        } else {
-            Work::All(&self.list_start)
+            _ => Cow::Owned(self.scatter_plan(n)),
         }
     }
 
@@ -484,7 +445,7 @@ mod tests {
             }
             let (mut bits, mut blocks) = (Vec::new(), Vec::new());
             fill_swept(&start, |i| cells[i].1, &mut bits, &mut blocks);
-            let w = Work::Swept { start: &start, bits: &bits, blocks: &blocks };
+            let w = Work { start: &start, bits: &bits, blocks: &blocks };
             prop_assert_eq!(w.len(), n);
             let mut brute = 0u64;
             for i in 0..=n {

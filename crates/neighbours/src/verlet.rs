@@ -170,7 +170,20 @@ impl<D: Dim> CellList<D> {
     /// a change of the entry kind, or a changed particle count (then the regions
     /// have no room and the sweep only counts) fall back to a second sweep that
     /// fills from the counts of the first.
+    ///
+    /// The scatter passes over the list are planned with every particle's entries
+    /// as its work; [`CellList::build_list_swept`] counts only the particles a
+    /// pass sweeps.
     pub fn build_list(&mut self, x: &[D::V]) {
+        self.build_list_swept(x, |_| true);
+    }
+
+    /// [`CellList::build_list`], with the scatter passes over the list planned
+    /// for the threads of the current pool from the work of the particles
+    /// `swept` selects alone: a pass that skips a particle
+    /// ([`sph_core::PairScatter::sweeps`]) spends nothing on its entries (in a
+    /// tank the wall particles, most of the set in 3D).
+    pub fn build_list_swept(&mut self, x: &[D::V], swept: impl Fn(usize) -> bool) {
         let n = x.len();
         let reach = self.radius + self.skin;
         let periodic = self.grid.periodic.iter().any(|p| *p);
@@ -292,8 +305,12 @@ impl<D: Dim> CellList<D> {
         self.max_offset = max_offset;
         self.ring_offset = ring_offset;
         self.list_valid = true;
-        self.swept_bits.clear();
-        self.swept_blocks.clear();
+        crate::pass::fill_swept(
+            &self.list_start,
+            swept,
+            &mut self.swept_bits,
+            &mut self.swept_blocks,
+        );
         self.list_plan = Some((rayon::current_num_threads(), self.scatter_plan(n)));
     }
 

@@ -348,10 +348,10 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
     /// have a fluid particle in the list (the wall pre-pass skips the others'
     /// sums; no list and no marks without walls).
     fn build_list(&mut self) {
-        self.cells.build_list(&self.state.x);
         // The fused pass sweeps the fluid particles (sph_core::scatter).
         let kind = &self.kind;
-        self.cells.plan_scatter(|i| kind[i] == Kind::Fluid);
+        self.cells
+            .build_list_swept(&self.state.x, |i| kind[i] == Kind::Fluid);
         if self.config.wall.is_none() {
             return;
         }
