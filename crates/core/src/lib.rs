@@ -17,7 +17,7 @@ pub use dim::{Dim, Matrix, Vector, D2, D3};
 pub use eos::{Eos, EquationOfState, LinearEos, TaitEos};
 pub use rates::{RateArray, RateChunk, SharedRates, RATE_CHUNK};
 pub use rhs::{finish_particle, RateOut, RatePair, RhsPass};
-pub use scatter::{finish_scatter, PairScatter, RhsScatter};
+pub use scatter::{finish_scatter, fused_visits, PairScatter, RhsScatter};
 pub use state::{permute_in_place, retain_mask, Evolved, Kind, Rates, State};
 pub use system::{Parts, System};
 pub use term::{

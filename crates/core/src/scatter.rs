@@ -12,8 +12,18 @@
 use crate::dim::Dim;
 use crate::rates::{RateArray, SharedRates};
 use crate::rhs::{finish_particle, RatePair};
+use crate::state::Kind;
 use crate::term::{EvalMode, Fields, PairGeom, Term};
 use rayon::prelude::*;
+
+/// The pairs the fused pass ([`RhsScatter`]) visits from fluid particle i: the
+/// fluid j > i and every wall j (walls are never swept, so each pair is visited
+/// once). A half neighbour list built with it (`CellList::build_half_list`)
+/// stores these pairs alone.
+#[inline(always)]
+pub fn fused_visits(kind: &[Kind], i: usize, j: usize) -> bool {
+    (j > i) | (kind[j] != Kind::Fluid)
+}
 
 /// A pair pass that visits each pair once, i < j, and adds to both particles.
 pub trait PairScatter<D: Dim>: Sync {
@@ -98,7 +108,7 @@ impl<D: Dim, T: Term<D>, const MODE: u8> PairScatter<D> for RhsScatter<'_, D, T,
     }
     #[inline(always)]
     fn visits(&self, f: &Fields<'_, D>, i: usize, j: usize) -> bool {
-        (j > i) | !f.is_fluid(j)
+        fused_visits(f.kind, i, j)
     }
     #[inline(always)]
     fn pair(

@@ -197,6 +197,9 @@ pub struct CellList<D: Dim> {
     /// Periodic shift per code (code = Σ_a 3^a (s_a + 1), s_a ∈ {−1, 0, 1}).
     pub(crate) shifts: [D::V; 27],
     pub(crate) list_valid: bool,
+    /// The swept particles' lists hold only the pairs a scatter pass visits
+    /// ([`CellList::build_half_list`]).
+    pub(crate) half: bool,
 }
 
 impl<D: Dim> CellList<D> {
@@ -228,6 +231,7 @@ impl<D: Dim> CellList<D> {
             list_sweeps: 0,
             shifts: [D::V::ZERO; 27],
             list_valid: false,
+            half: false,
         }
     }
 

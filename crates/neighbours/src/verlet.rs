@@ -53,10 +53,12 @@ fn size_for<T: Copy + Default>(v: &mut Vec<T>, need: usize) {
 
 impl<D: Dim> CellList<D> {
     /// Calls `f(j, r_ij, |r_ij|²)` for every neighbour j ≠ i of particle i.
-    /// Uses the Verlet list when it is current, the cells otherwise.
+    /// Uses the Verlet list when it is current and holds all of i's neighbours,
+    /// the cells otherwise (a swept particle of a half list,
+    /// [`CellList::build_half_list`]).
     #[inline(always)]
     pub fn for_each_neighbour<F: FnMut(usize, D::V, f64)>(&self, x: &[D::V], i: usize, f: F) {
-        if self.list_valid {
+        if self.list_valid && !self.partial(i) {
             self.list_neighbours(x, i, |_| true, f);
         } else {
             let c = self.cell_coords(i);
@@ -178,12 +180,57 @@ impl<D: Dim> CellList<D> {
         self.build_list_swept(x, |_| true);
     }
 
+    /// Whether particle i's list holds only some of its neighbours: it is swept
+    /// by the scatter passes of a half list ([`CellList::build_half_list`]).
+    #[inline(always)]
+    pub fn partial(&self, i: usize) -> bool {
+        self.half
+            && self
+                .swept_bits
+                .get(i / 64)
+                .is_some_and(|b| b >> (i % 64) & 1 == 1)
+    }
+
+    /// Whether the current list is a half list ([`CellList::build_half_list`]).
+    pub fn is_half(&self) -> bool {
+        self.half
+    }
+
     /// [`CellList::build_list`], with the scatter passes over the list planned
     /// for the threads of the current pool from the work of the particles
     /// `swept` selects alone: a pass that skips a particle
     /// ([`sph_core::PairScatter::sweeps`]) spends nothing on its entries (in a
     /// tank the wall particles, most of the set in 3D).
-    pub fn build_list_swept(&mut self, x: &[D::V], swept: impl Fn(usize) -> bool) {
+    pub fn build_list_swept(&mut self, x: &[D::V], swept: impl Fn(usize) -> bool + Sync) {
+        self.build_filtered(x, &swept, &|_, _| true);
+        self.half = false;
+    }
+
+    /// [`CellList::build_list_swept`], keeping in the list of each swept
+    /// particle i only the neighbours j with `keep(i, j)` (the others keep all
+    /// their neighbours): with `keep` the [`sph_core::PairScatter::visits`] of the
+    /// scatter passes that run over the list, each pair of a swept particle is
+    /// stored once, as they run it, which halves the entries those passes read
+    /// and the list build writes. `keep` must accept every pair a scatter pass
+    /// over the list visits. A gather over a swept particle
+    /// ([`CellList::run_pass`], [`CellList::for_each_neighbour`]) then visits the
+    /// cells instead of its list: for sets whose passes over swept particles are
+    /// scatter passes alone.
+    pub fn build_half_list(
+        &mut self,
+        x: &[D::V],
+        swept: impl Fn(usize) -> bool + Sync,
+        keep: impl Fn(usize, usize) -> bool + Sync,
+    ) {
+        self.build_filtered(x, &swept, &|i, j| !swept(i) || keep(i, j));
+        self.half = true;
+    }
+
+    fn build_filtered<S, F>(&mut self, x: &[D::V], swept: &S, keep: &F)
+    where
+        S: Fn(usize) -> bool + Sync,
+        F: Fn(usize, usize) -> bool + Sync,
+    {
         let n = x.len();
         let reach = self.radius + self.skin;
         let periodic = self.grid.periodic.iter().any(|p| *p);
@@ -224,6 +271,7 @@ impl<D: Dim> CellList<D> {
                 self,
                 x,
                 reach,
+                keep,
                 &mut parts,
                 &mut list16,
                 &mut shift,
@@ -238,6 +286,7 @@ impl<D: Dim> CellList<D> {
                 self,
                 x,
                 reach,
+                keep,
                 &mut parts,
                 &mut list,
                 &mut shift,
@@ -276,10 +325,10 @@ impl<D: Dim> CellList<D> {
             }
             if compact {
                 size_for(&mut list16, need);
-                fill(self, x, reach, 0, n, &mut list16, &mut shift);
+                fill(self, x, reach, keep, 0, n, &mut list16, &mut shift);
             } else {
                 size_for(&mut list, need);
-                fill(self, x, reach, 0, n, &mut list, &mut shift);
+                fill(self, x, reach, keep, 0, n, &mut list, &mut shift);
             }
             start = std::mem::take(&mut self.list_start);
         }
@@ -324,9 +373,9 @@ impl<D: Dim> CellList<D> {
 
     /// Whether `pred(j)` holds for some Verlet-list entry j of particle i (every
     /// particle within support plus skin at the last build), or `None` when the
-    /// list is not current.
+    /// list is not current or holds only some of i's neighbours.
     pub fn list_any(&self, i: usize, mut pred: impl FnMut(usize) -> bool) -> Option<bool> {
-        if !self.list_valid {
+        if !self.list_valid || self.partial(i) {
             return None;
         }
         let (lo, hi) = (self.list_start[i] as usize, self.list_start[i + 1] as usize);
@@ -349,10 +398,12 @@ impl<D: Dim> CellList<D> {
 
 /// Fills the Verlet list of particles lo..hi into `list` (and `shift` when periodic),
 /// splitting the work recursively over rayon.
-fn fill<D: Dim, E: Entry>(
+#[allow(clippy::too_many_arguments)]
+fn fill<D: Dim, E: Entry, F: Fn(usize, usize) -> bool + Sync>(
     cl: &CellList<D>,
     x: &[D::V],
     reach: f64,
+    keep: &F,
     lo: usize,
     hi: usize,
     list: &mut [E],
@@ -363,6 +414,9 @@ fn fill<D: Dim, E: Entry>(
         for i in lo..hi {
             let mut k = cl.list_start[i] as usize - base;
             cl.visit(x, x[i], cl.cell_coords(i), i, reach, |j, _, _, code| {
+                if !keep(i, j) {
+                    return;
+                }
                 list[k] = E::encode(i, j);
                 if !shift.is_empty() {
                     shift[k] = code;
@@ -381,8 +435,8 @@ fn fill<D: Dim, E: Entry>(
         shift.split_at_mut(split)
     };
     rayon::join(
-        || fill(cl, x, reach, lo, mid, l1, s1),
-        || fill(cl, x, reach, mid, hi, l2, s2),
+        || fill(cl, x, reach, keep, lo, mid, l1, s1),
+        || fill(cl, x, reach, keep, mid, hi, l2, s2),
     );
 }
 
@@ -475,10 +529,11 @@ impl<'a> Counts<'a> {
 /// largest |j − i| and the largest ring distance min(|j − i|, n − |j − i|) (n
 /// particles: the spread of a periodic set once its index range is closed into
 /// a ring). `list` and `shift` start at `parts[0].base`.
-fn fill_parts<D: Dim, E: Entry>(
+fn fill_parts<D: Dim, E: Entry, F: Fn(usize, usize) -> bool + Sync>(
     cl: &CellList<D>,
     x: &[D::V],
     reach: f64,
+    keep: &F,
     parts: &mut [ListPart],
     list: &mut [E],
     shift: &mut [u8],
@@ -493,18 +548,23 @@ fn fill_parts<D: Dim, E: Entry>(
         for i in p.first..p.end {
             let (mut c, mut top) = (0u32, i);
             cl.visit(x, x[i], cl.cell_coords(i), i, reach, |j, _, _, code| {
+                // Every neighbour is written; the count advances only past a
+                // kept one (no branch on `keep`, whose outcome follows the cell
+                // order and the particle kinds), so the next entry overwrites a
+                // neighbour that is not kept.
                 if k < cap {
                     list[k] = E::encode(i, j);
                     if !shift.is_empty() {
                         shift[k] = code;
                     }
                 }
-                k += 1;
-                c += 1;
-                let d = j.abs_diff(i);
+                let kept = keep(i, j) as usize;
+                k += kept;
+                c += kept as u32;
+                let d = j.abs_diff(i) * kept;
                 far = far.max(d);
                 ring = ring.max(d.min(n - d));
-                top = top.max(j);
+                top = top.max(j * kept);
             });
             out.count[i - p.first] = c;
             out.hi[i - p.first] = top as u32;
@@ -524,8 +584,8 @@ fn fill_parts<D: Dim, E: Entry>(
         shift.split_at_mut(split)
     };
     let (a, b) = rayon::join(
-        || fill_parts(cl, x, reach, p1, l1, s1, o1),
-        || fill_parts(cl, x, reach, p2, l2, s2, o2),
+        || fill_parts(cl, x, reach, keep, p1, l1, s1, o1),
+        || fill_parts(cl, x, reach, keep, p2, l2, s2, o2),
     );
     (a.0.max(b.0), a.1.max(b.1))
 }

@@ -265,3 +265,70 @@ proptest! {
         check_rebuilds::<D3>(pts, [false, false, pz]);
     }
 }
+
+/// A half list stores, for each swept particle, only the pairs it keeps (and
+/// every neighbour of the others): its length is the brute-force count within
+/// support plus skin, filtered so; and every particle still gets all its
+/// neighbours, the swept ones through the cells.
+fn check_half_list<D: Dim>(pts: Vec<[f64; 3]>, periodic: [bool; 3], swept: Vec<bool>) {
+    let (radius, skin) = (0.13, 0.03);
+    let g = Grid::new(D::N, [0.0; 3], [1.0, 0.8, 0.6], periodic, radius + skin).unwrap();
+    let x0: Vec<D::V> = pts.iter().map(|p| D::from_slice(p)).collect();
+    let mut cl = CellList::<D>::new(g.clone(), radius, skin);
+    cl.build(&x0);
+    // The list refers to the cell order: permute as a solver does.
+    let order = cl.order().to_vec();
+    let x: Vec<D::V> = order.iter().map(|&o| x0[o as usize]).collect();
+    let sw: Vec<bool> = order
+        .iter()
+        .map(|&o| swept[o as usize % swept.len()])
+        .collect();
+    cl.reordered(&x);
+    let keep = |i: usize, j: usize| j > i || !sw[j];
+    cl.build_half_list(&x, |i| sw[i], keep);
+    assert!(cl.is_half());
+    let expect: usize = (0..x.len())
+        .map(|i| {
+            brute::<D>(&x, &g, radius + skin, i)
+                .iter()
+                .filter(|(j, _)| !sw[i] || keep(i, *j))
+                .count()
+        })
+        .sum();
+    assert_eq!(cl.list_len(), expect, "entries of the half list");
+    for i in 0..x.len() {
+        assert_eq!(cl.partial(i), sw[i], "particle {i}");
+        assert_eq!(cl.list_any(i, |_| true).is_none(), sw[i], "particle {i}");
+        let mut found = Vec::new();
+        cl.for_each_neighbour(&x, i, |j, _, _| found.push(j));
+        found.sort();
+        let all: Vec<usize> = brute::<D>(&x, &g, radius, i)
+            .into_iter()
+            .map(|(j, _)| j)
+            .collect();
+        assert_eq!(found, all, "particle {i}");
+    }
+    // A full list again holds every pair.
+    cl.build_list_swept(&x, |i| sw[i]);
+    assert!(!cl.is_half() && (0..x.len()).all(|i| !cl.partial(i)));
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+    #[test]
+    fn half_list_keeps_the_visited_pairs_2d(
+        pts in points(300),
+        px in any::<bool>(),
+        swept in prop::collection::vec(any::<bool>(), 1..8),
+    ) {
+        check_half_list::<D2>(pts, [px, false, false], swept);
+    }
+    #[test]
+    fn half_list_keeps_the_visited_pairs_3d(
+        pts in points(300),
+        pz in any::<bool>(),
+        swept in prop::collection::vec(any::<bool>(), 1..8),
+    ) {
+        check_half_list::<D3>(pts, [false, false, pz], swept);
+    }
+}

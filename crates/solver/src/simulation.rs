@@ -3,8 +3,9 @@
 use crate::setup::ParticleSet;
 use rayon::prelude::*;
 use sph_core::{
-    permute_in_place, retain_mask, Aux, Derived, Dim, Eos, EquationOfState, EvalMode, Evolved,
-    Fields, Kind, Needs, Parts, RateArray, RatePair, Rates, Shaped, State, System, Term, Vector,
+    fused_visits, permute_in_place, retain_mask, Aux, Derived, Dim, Eos, EquationOfState, EvalMode,
+    Evolved, Fields, Kind, Needs, Parts, RateArray, RatePair, Rates, Shaped, State, System, Term,
+    Vector,
 };
 use sph_kernels::Kernel;
 use sph_neighbours::{BuildError, CellList, Grid};
@@ -348,10 +349,17 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
     /// have a fluid particle in the list (the wall pre-pass skips the others'
     /// sums; no list and no marks without walls).
     fn build_list(&mut self) {
-        // The fused pass sweeps the fluid particles (sph_core::scatter).
+        // The fused pass sweeps the fluid particles (sph_core::scatter). With no
+        // pre-pass over the fluid at each evaluation, it is the only pass over
+        // the fluid's lists, and they hold only the pairs it visits.
         let kind = &self.kind;
-        self.cells
-            .build_list_swept(&self.state.x, |i| kind[i] == Kind::Fluid);
+        let fluid = |i: usize| kind[i] == Kind::Fluid;
+        if self.half_list() {
+            self.cells
+                .build_half_list(&self.state.x, fluid, |i, j| fused_visits(kind, i, j));
+        } else {
+            self.cells.build_list_swept(&self.state.x, fluid);
+        }
         if self.config.wall.is_none() {
             return;
         }
@@ -375,6 +383,16 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
                         .list_any(i, |j| kind[j] == Kind::Fluid)
                         .unwrap_or(true);
             });
+    }
+
+    /// Whether the fluid particles' neighbour lists hold only the pairs the fused
+    /// pass visits ([`sph_neighbours::CellList::build_half_list`]): when no
+    /// pre-pass (renormalisation, free surface, shifting) nor a time-step bound
+    /// that follows the flow gathers over the fluid at every evaluation. The
+    /// passes that run now and then (density filters, wall forces of the
+    /// probes) then visit the cells.
+    fn half_list(&self) -> bool {
+        self.needs == Needs::NONE && !self.terms.has_flow_bound()
     }
 
     pub(crate) fn fields(&self) -> Fields<'_, D> {

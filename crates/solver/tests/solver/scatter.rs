@@ -122,9 +122,16 @@ fn each_pair_once_gives_the_gathered_rates_in_a_periodic_set() {
     // The Taylor–Green vortex at nx = 100: periodic in x and y, so the
     // wrap-around pairs join the two ends of the index range and the parallel
     // parts are cut from the ring (see `CellList::run_pair_scatter`).
+    // Molteni's list is a half list (no pre-pass gathers over the fluid), the
+    // others full ones.
     let set = [("dx".to_string(), "0.01".to_string())];
-    for preset in ["delta-sph", "delta-plus-consistent"] {
+    for (preset, half) in [
+        ("delta-sph", false),
+        ("delta-plus-consistent", false),
+        ("molteni", true),
+    ] {
         let mut sim = developed_case("taylor-green", &set, preset);
+        assert_eq!(sim.cells.is_half(), half, "{preset}");
         check(preset, &mut sim, 2);
     }
 }
@@ -136,19 +143,24 @@ fn each_pair_once_gives_the_gathered_rates() {
     // ALE terms (with and without the mass equation), the EDAC pressure, the
     // Riemann fluxes (first order; MUSCL with the low-dissipation limiter), XSPH,
     // the acoustic damper, δ-LES and (viscous) the Morris viscosity.
-    for (preset, viscous) in [
-        ("molteni", false),
-        ("delta-plus-consistent", false),
-        ("edac", false),
-        ("delta-ale", false),
-        ("riemann-pvrs", false),
-        ("riemann-low-dissipation", false),
-        ("xsph", false),
-        ("delta-plus-acoustic-damper", false),
-        ("delta-les", false),
-        ("delta-sph", true),
+    // The presets without a pre-pass over the fluid run on a half list (the
+    // pairs the fused pass visits alone); the gathered reference then visits the
+    // cells, so the comparison also checks that the half list holds every pair.
+    for (preset, viscous, half) in [
+        ("molteni", false, true),
+        ("delta-plus-consistent", false, false),
+        ("edac", false, true),
+        ("delta-ale", false, false),
+        ("riemann-pvrs", false, false),
+        ("riemann-low-dissipation", false, false),
+        ("xsph", false, true),
+        ("delta-plus-acoustic-damper", false, false),
+        ("delta-les", false, false),
+        ("delta-sph", true, false),
     ] {
+        let mut sim = developed(preset, viscous);
+        assert_eq!(sim.cells.is_half(), half, "{preset}");
         // One thread: serial; three: in parallel parts.
-        check(preset, &mut developed(preset, viscous), 2);
+        check(preset, &mut sim, 2);
     }
 }
