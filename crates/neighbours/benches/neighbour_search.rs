@@ -1,7 +1,8 @@
 //! Neighbour search on a jittered 2D lattice of 150 × 150 particles with the
 //! dam-break resolution (h = 1.414 Δx, support 2h, skin 0.3 of
 //! the support, as the solver sets it): binning by cell,
-//! the Verlet-list build, and one sweep over the list.
+//! the Verlet-list build (full, and half: each pair once, as the fused pass of a
+//! fluid-only set visits it), and one sweep over the list.
 //!
 //! `cargo bench -p sph-neighbours --bench neighbour_search`
 
@@ -52,6 +53,10 @@ fn neighbour_search(c: &mut Criterion) {
     g.bench_function("verlet_list", |b| {
         b.iter(|| cells.build_list(black_box(&x)))
     });
+    g.bench_function("verlet_half_list", |b| {
+        b.iter(|| cells.build_half_list(black_box(&x), |_| true, |i, j| j > i))
+    });
+    cells.build_list(&x);
     g.bench_function("list_sweep", |b| {
         b.iter(|| {
             let mut s = 0.0;
