@@ -210,8 +210,8 @@ impl<D: Dim> CellList<D> {
     /// particle i only the neighbours j with `keep(i, j)` (the others keep all
     /// their neighbours): with `keep` the [`sph_core::PairScatter::visits`] of the
     /// scatter passes that run over the list, each pair of a swept particle is
-    /// stored once, as they run it, which halves the entries those passes read
-    /// and the list build writes. `keep` must accept every pair a scatter pass
+    /// stored once, as they run it, which halves the entries the list holds and
+    /// those passes read. `keep` must accept every pair a scatter pass
     /// over the list visits. A gather over a swept particle
     /// ([`CellList::run_pass`], [`CellList::for_each_neighbour`]) then visits the
     /// cells instead of its list: for sets whose passes over swept particles are
