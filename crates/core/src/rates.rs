@@ -276,14 +276,12 @@ impl<D: Dim> SharedRates<'_, D> {
 }
 
 impl<D: Dim> RateArray<D> {
-    /// Sets the rates of every particle for which `zero(i)` holds to zero.
-    pub fn zero_where(&mut self, zero: impl Fn(usize) -> bool + Sync) {
-        self.par_chunks_mut().enumerate().for_each(|(c, mut ch)| {
-            for k in 0..ch.len() {
-                if zero(c * RATE_CHUNK + k) {
-                    ch.set(k, Rates::ZERO);
-                }
-            }
+    /// Sets every entry to zero.
+    pub fn zero(&mut self) {
+        self.par_chunks_mut().for_each(|ch| {
+            ch.core.fill(Core::ZERO);
+            ch.dp.fill(0.0);
+            ch.dm.fill(0.0);
         });
     }
 

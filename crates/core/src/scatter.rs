@@ -9,7 +9,7 @@
 //! (`CellList::run_pair_scatter`) partitions the particles so that no two
 //! threads add to one particle at the same time.
 
-use crate::dim::Dim;
+use crate::dim::{Dim, Vector};
 use crate::rates::{RateArray, SharedRates};
 use crate::rhs::{finish_particle, RatePair};
 use crate::state::Kind;
@@ -75,21 +75,18 @@ impl<'a, D: Dim, T: Term<D>, const MODE: u8> RhsScatter<'a, D, T, MODE> {
     };
 
     /// The pass for `terms`, adding Q (or Q + D) into `q` and, in the split
-    /// mode, D into `d`. Zeroes the fluid particles' entries first.
-    pub fn new(
-        terms: &'a T,
-        f: &Fields<'_, D>,
-        q: &'a mut RateArray<D>,
-        d: Option<&'a mut RateArray<D>>,
-    ) -> Self {
+    /// mode, D into `d`. Zeroes every entry first: the walls' entries read zero
+    /// whatever the arrays held (a system may hand its evaluation a buffer of
+    /// an earlier step, see [`crate::System::take_rates`]).
+    pub fn new(terms: &'a T, q: &'a mut RateArray<D>, d: Option<&'a mut RateArray<D>>) -> Self {
         assert_eq!(
             d.is_some(),
             MODE == 1,
             "a D array exactly in the split mode"
         );
-        q.zero_where(|i| f.is_fluid(i));
+        q.zero();
         let d = d.map(|d| {
-            d.zero_where(|i| f.is_fluid(i));
+            d.zero();
             d.shared()
         });
         RhsScatter {
@@ -143,18 +140,21 @@ impl<D: Dim, T: Term<D>, const MODE: u8> PairScatter<D> for RhsScatter<'_, D, T,
 }
 
 /// After a scatter pass: the per-particle parts and the advection velocity of
-/// every fluid particle ([`finish_particle`]), in parallel.
+/// every fluid particle ([`finish_particle`]), in parallel. Returns the largest
+/// |du/dt|² over the fluid particles of what it wrote (q, plus d in the split
+/// mode): the time step's acceleration bound, taken in the same sweep.
 pub fn finish_scatter<D: Dim, T: Term<D>>(
     terms: &T,
     mode: EvalMode,
     f: &Fields<'_, D>,
     q: &mut RateArray<D>,
     d: Option<&mut RateArray<D>>,
-) {
+) -> f64 {
     use crate::rates::RATE_CHUNK;
     let one = |c: usize,
                qc: &mut crate::RateChunk<'_, D>,
                mut dc: Option<&mut crate::RateChunk<'_, D>>| {
+        let mut a2 = 0.0f64;
         for k in 0..qc.len() {
             let i = c * RATE_CHUNK + k;
             if !f.is_fluid(i) {
@@ -166,20 +166,28 @@ pub fn finish_scatter<D: Dim, T: Term<D>>(
             };
             finish_particle(terms, mode, f, i, &mut acc);
             qc.set(k, acc.q);
-            if let Some(d) = dc.as_mut() {
-                d.set(k, acc.d);
-            }
+            let du = match dc.as_mut() {
+                Some(d) => {
+                    d.set(k, acc.d);
+                    acc.q.du + acc.d.du
+                }
+                None => acc.q.du,
+            };
+            a2 = a2.max(du.norm2());
         }
+        a2
     };
     match d {
         Some(d) => q
             .par_chunks_mut()
             .zip(d.par_chunks_mut())
             .enumerate()
-            .for_each(|(c, (mut qc, mut dc))| one(c, &mut qc, Some(&mut dc))),
+            .map(|(c, (mut qc, mut dc))| one(c, &mut qc, Some(&mut dc)))
+            .reduce(|| 0.0, f64::max),
         None => q
             .par_chunks_mut()
             .enumerate()
-            .for_each(|(c, mut qc)| one(c, &mut qc, None)),
+            .map(|(c, mut qc)| one(c, &mut qc, None))
+            .reduce(|| 0.0, f64::max),
     }
 }

@@ -152,6 +152,73 @@ impl<D: Dim> State<D> {
         put(&mut self.m, &o.m, ev.m);
     }
 
+    /// Runs `f` in parallel on each chunk of [`CHUNK`] particles of `self`
+    /// beside the same chunk of `snap`, which is sized first as a snapshot with
+    /// the evolved fields `ev` (as [`State::snapshot_from`] leaves it: x, u and
+    /// the fields of `ev` as long as `self`, the others empty; a field of `snap`
+    /// outside `ev` reaches `f` as an empty slice). `f(first index, chunk of self,
+    /// chunk of snap)` is to write the whole snapshot chunk: an integrator takes
+    /// its start-of-step snapshot in the sweep that advances the state, instead of
+    /// a copy before it. Allocates only when a field grows.
+    pub fn for_each_chunk_with_snapshot<F>(&mut self, snap: &mut State<D>, ev: Evolved, f: F)
+    where
+        F: Fn(usize, StateSliceMut<'_, D>, StateSliceMut<'_, D>) + Sync,
+    {
+        let n = self.len();
+        let chunks = n.div_ceil(CHUNK);
+        // A field outside `ev` holds one placeholder per chunk during the sweep
+        // (chunks of one), so that every field yields one slice per chunk.
+        fn size<T: Copy>(v: &mut Vec<T>, on: bool, n: usize, chunks: usize, zero: T) -> usize {
+            v.resize(if on { n } else { chunks }, zero);
+            if on {
+                CHUNK
+            } else {
+                1
+            }
+        }
+        let z = D::V::ZERO;
+        size(&mut snap.x, true, n, chunks, z);
+        size(&mut snap.u, true, n, chunks, z);
+        let c_rho = size(&mut snap.rho, ev.rho, n, chunks, 0.0);
+        let c_p = size(&mut snap.p, ev.p, n, chunks, 0.0);
+        let c_m = size(&mut snap.m, ev.m, n, chunks, 0.0);
+        fn on(v: &mut [f64], on: bool) -> &mut [f64] {
+            if on {
+                v
+            } else {
+                &mut v[..0]
+            }
+        }
+        self.par_chunks_mut()
+            .zip(
+                snap.x
+                    .par_chunks_mut(CHUNK)
+                    .zip(snap.u.par_chunks_mut(CHUNK))
+                    .zip(snap.rho.par_chunks_mut(c_rho))
+                    .zip(snap.p.par_chunks_mut(c_p))
+                    .zip(snap.m.par_chunks_mut(c_m)),
+            )
+            .for_each(|((o, s), ((((x, u), rho), p), m))| {
+                let w = StateSliceMut {
+                    x,
+                    u,
+                    rho: on(rho, ev.rho),
+                    p: on(p, ev.p),
+                    m: on(m, ev.m),
+                };
+                f(o, s, w)
+            });
+        for (v, on) in [
+            (&mut snap.rho, ev.rho),
+            (&mut snap.p, ev.p),
+            (&mut snap.m, ev.m),
+        ] {
+            if !on {
+                v.clear();
+            }
+        }
+    }
+
     /// Writes a snapshot taken by [`State::snapshot_from`] with the same `ev` back
     /// (the fields outside `ev` keep their values).
     pub fn restore_from(&mut self, snap: &State<D>, ev: Evolved) {

@@ -1,6 +1,7 @@
 //! The interface between a time integrator and the particle system it advances.
 
 use crate::dim::Dim;
+use crate::eos::Eos;
 use crate::rates::RateArray;
 use crate::state::{Evolved, State};
 use crate::term::EvalMode;
@@ -18,6 +19,11 @@ pub struct Parts<'a, D: Dim> {
     pub advance: &'a [bool],
     /// Which scalar fields are integrated.
     pub evolved: Evolved,
+    /// The pressure closure p = p(ρ) of the advanced particles, when p is not
+    /// evolved: the integrator's state update applies it to each particle it
+    /// writes, so that [`System::state_advanced`] need not sweep the particles
+    /// again. `None` when the system closes p otherwise.
+    pub closure: Option<Eos>,
 }
 
 /// A particle system that an integrator can advance.
@@ -34,6 +40,19 @@ pub trait System<D: Dim> {
     /// Called after the integrator wrote the state (applies the pressure closure and
     /// marks the rates stale).
     fn state_changed(&mut self);
+    /// Called after the integrator wrote the state through [`Parts`], with
+    /// [`Parts::closure`] applied to every particle it advanced: marks the rates
+    /// stale. The default does all of [`System::state_changed`].
+    fn state_advanced(&mut self) {
+        self.state_changed();
+    }
+    /// Makes `into` the latest rates. The default copies them; a system may
+    /// instead exchange its buffer with `into` (no copy) when the two have the
+    /// same length and stored fields, since its next evaluation writes every
+    /// entry; until then its own rates are not to be read.
+    fn take_rates(&mut self, into: &mut RateArray<D>) {
+        into.copy_from(self.parts().rates);
+    }
     /// Declares the rates buffer current for the state, as first-same-as-last
     /// schemes do after their final half kick.
     fn keep_rates(&mut self);

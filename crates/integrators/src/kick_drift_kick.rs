@@ -13,7 +13,7 @@
 //! Reference: L. Verlet, Phys. Rev. 159 (1967) 98; for SPH, J. J. Monaghan,
 //! "Smoothed particle hydrodynamics", Rep. Prog. Phys. 68 (2005) 1703–1759, §11.
 
-use crate::update::apply;
+use crate::update::{apply, apply_from_start};
 use sph_core::{Dim, EvalMode, RateArray, State, System};
 
 /// One kick-drift-kick step.
@@ -27,19 +27,19 @@ pub fn step<D: Dim, S: System<D>>(
     if !sys.rates_valid() {
         sys.evaluate(EvalMode::Combined);
     }
+    // The rates of the step's start become `prev` (an exchange of buffers where
+    // the system allows it), and the state's snapshot is taken in the sweep
+    // that drifts it.
+    sys.take_rates(prev);
     {
-        let parts = sys.parts();
-        // Two copies at once (each a serial memcpy; on one thread, in turn).
-        let (state, rates, ev) = (&*parts.state, parts.rates, parts.evolved);
-        rayon::join(|| w0.snapshot_from(state, ev), || prev.copy_from(rates));
         let pr: &RateArray<D> = prev;
-        apply(parts, w0, dt, true, |i| {
+        apply_from_start(sys.parts(), w0, dt, |i| {
             let mut r = pr.get(i);
             r.dx += r.du * (0.5 * dt);
             r
         });
     }
-    sys.state_changed();
+    sys.state_advanced();
     sys.set_time(t + dt);
     sys.evaluate(EvalMode::Combined);
     {
@@ -55,6 +55,6 @@ pub fn step<D: Dim, S: System<D>>(
             r
         });
     }
-    sys.state_changed();
+    sys.state_advanced();
     sys.keep_rates();
 }

@@ -6,7 +6,7 @@
 //! Reference: J. J. Monaghan, "On the problem of penetration in particle methods",
 //! J. Comput. Phys. 82 (1989) 1–15 (the predictor–corrector used in early SPH).
 
-use crate::update::apply;
+use crate::update::{apply, apply_from_start};
 use sph_core::{Dim, EvalMode, State, System};
 
 /// One predictor–corrector step.
@@ -17,11 +17,10 @@ pub fn step<D: Dim, S: System<D>>(sys: &mut S, dt: f64, w0: &mut State<D>) {
     }
     {
         let parts = sys.parts();
-        w0.snapshot_from(parts.state, parts.evolved);
         let rates = parts.rates;
-        apply(parts, w0, 0.5 * dt, true, |i| rates.get(i));
+        apply_from_start(parts, w0, 0.5 * dt, |i| rates.get(i));
     }
-    sys.state_changed();
+    sys.state_advanced();
     sys.set_time(t + 0.5 * dt);
     sys.evaluate(EvalMode::Combined);
     {
@@ -29,6 +28,6 @@ pub fn step<D: Dim, S: System<D>>(sys: &mut S, dt: f64, w0: &mut State<D>) {
         let rates = parts.rates;
         apply(parts, w0, dt, true, |i| rates.get(i));
     }
-    sys.state_changed();
+    sys.state_advanced();
     sys.set_time(t + dt);
 }

@@ -1,40 +1,121 @@
 //! The one state-update loop shared by every integrator.
 
 use rayon::prelude::*;
-use sph_core::{Dim, Evolved, Parts, Rates, State};
+use sph_core::state::StateSliceMut;
+use sph_core::{Dim, Eos, EquationOfState, Evolved, Parts, Rates, State};
 use std::ops::{Add, Mul};
 
-/// Writes `state = base + dt · rate(i)` for every advanced particle, in parallel.
-/// Positions are left unchanged when `move_x` is false; scalar fields change only
-/// when flagged in `parts.evolved`.
+/// Writes `state = base + dt · rate(i)` for every advanced particle, in parallel,
+/// with the pressure closure of `parts.closure` applied. Positions are left
+/// unchanged when `move_x` is false; scalar fields change only when flagged in
+/// `parts.evolved`.
 pub(crate) fn apply<D: Dim, F>(parts: Parts<'_, D>, base: &State<D>, dt: f64, move_x: bool, rate: F)
 where
     F: Fn(usize) -> Rates<D> + Sync,
 {
-    let ev = parts.evolved;
-    let adv = parts.advance;
-    parts.state.par_chunks_mut().for_each(|(o, s)| {
+    let (ev, adv, closure) = (parts.evolved, parts.advance, parts.closure);
+    let b = Base {
+        x: &base.x,
+        u: &base.u,
+        rho: &base.rho,
+        p: &base.p,
+        m: &base.m,
+    };
+    parts.state.par_chunks_mut().for_each(|(o, mut s)| {
         for k in 0..s.x.len() {
             let i = o + k;
-            if !adv[i] {
-                continue;
-            }
-            let r = rate(i);
-            if move_x {
-                s.x[k] = base.x[i] + r.dx * dt;
-            }
-            s.u[k] = base.u[i] + r.du * dt;
-            if ev.rho {
-                s.rho[k] = base.rho[i] + r.drho * dt;
-            }
-            if ev.p {
-                s.p[k] = base.p[i] + r.dp * dt;
-            }
-            if ev.m {
-                s.m[k] = base.m[i] + r.dm * dt;
+            if adv[i] {
+                advance(&mut s, k, &b, i, &rate(i), dt, move_x, ev, closure.as_ref());
             }
         }
     });
+}
+
+/// [`apply`] from the current state, which is first copied into `start` (the
+/// start-of-step snapshot, as [`State::snapshot_from`] takes it) chunk by chunk in
+/// the same sweep: `start = state`, then `state = start + dt · rate(i)`, positions
+/// moved.
+pub(crate) fn apply_from_start<D: Dim, F>(
+    parts: Parts<'_, D>,
+    start: &mut State<D>,
+    dt: f64,
+    rate: F,
+) where
+    F: Fn(usize) -> Rates<D> + Sync,
+{
+    let (ev, adv, closure) = (parts.evolved, parts.advance, parts.closure);
+    parts
+        .state
+        .for_each_chunk_with_snapshot(start, ev, |o, mut s, w| {
+            w.x.copy_from_slice(s.x);
+            w.u.copy_from_slice(s.u);
+            for (w, s, on) in [
+                (&mut *w.rho, &*s.rho, ev.rho),
+                (w.p, s.p, ev.p),
+                (w.m, s.m, ev.m),
+            ] {
+                if on {
+                    w.copy_from_slice(s);
+                }
+            }
+            let b = Base {
+                x: w.x,
+                u: w.u,
+                rho: w.rho,
+                p: w.p,
+                m: w.m,
+            };
+            for k in 0..s.x.len() {
+                let i = o + k;
+                if adv[i] {
+                    advance(&mut s, k, &b, k, &rate(i), dt, true, ev, closure.as_ref());
+                }
+            }
+        });
+}
+
+/// The start-of-step fields an update reads (a field outside the evolved ones
+/// may be empty: it is not read).
+struct Base<'a, D: Dim> {
+    x: &'a [D::V],
+    u: &'a [D::V],
+    rho: &'a [f64],
+    p: &'a [f64],
+    m: &'a [f64],
+}
+
+/// Writes particle `k` of the chunk `s` from entry `bi` of `b`: `b + dt · r` in
+/// u, the evolved scalars and (when `move_x`) x, then p = p(ρ) when a closure is
+/// given.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn advance<D: Dim>(
+    s: &mut StateSliceMut<'_, D>,
+    k: usize,
+    b: &Base<'_, D>,
+    bi: usize,
+    r: &Rates<D>,
+    dt: f64,
+    move_x: bool,
+    ev: Evolved,
+    closure: Option<&Eos>,
+) {
+    if move_x {
+        s.x[k] = b.x[bi] + r.dx * dt;
+    }
+    s.u[k] = b.u[bi] + r.du * dt;
+    if ev.rho {
+        s.rho[k] = b.rho[bi] + r.drho * dt;
+    }
+    if ev.p {
+        s.p[k] = b.p[bi] + r.dp * dt;
+    }
+    if ev.m {
+        s.m[k] = b.m[bi] + r.dm * dt;
+    }
+    if let Some(eos) = closure {
+        s.p[k] = eos.pressure(s.rho[k]);
+    }
 }
 
 /// `acc += dt · rate(i)` for every advanced particle, in place, on a state that

@@ -62,6 +62,7 @@ impl System<D2> for Oscillators {
                 p: false,
                 m: false,
             },
+            closure: None,
         }
     }
     fn state(&self) -> &State<D2> {

@@ -25,31 +25,32 @@ pub(crate) struct RhsVisitor<'a, D: Dim, K: Kernel> {
 }
 
 impl<D: Dim, K: Kernel> ShapeVisitor<D> for RhsVisitor<'_, D, K> {
-    type Out = ();
-    fn visit<T: Term<D>>(self, t: &T) {
+    /// The largest |du/dt|² of the fluid particles ([`finish_scatter`]).
+    type Out = f64;
+    fn visit<T: Term<D>>(self, t: &T) -> f64 {
         let (c, k, f) = (self.cells, self.kernel, &{ self.f });
         let r = &mut *self.rates;
         match self.mode {
             EvalMode::Combined => self.visit_combined(t),
             EvalMode::StandardOnly => {
-                c.run_pair_scatter(k, f, &RhsScatter::<D, T, 2>::new(t, f, r, None));
-                finish_scatter(t, self.mode, f, r, None);
+                c.run_pair_scatter(k, f, &RhsScatter::<D, T, 2>::new(t, r, None));
+                finish_scatter(t, self.mode, f, r, None)
             }
             EvalMode::Split => {
                 let d = &mut *self.frozen;
-                c.run_pair_scatter(k, f, &RhsScatter::<D, T, 1>::new(t, f, r, Some(d)));
-                finish_scatter(t, self.mode, f, r, Some(self.frozen));
+                c.run_pair_scatter(k, f, &RhsScatter::<D, T, 1>::new(t, r, Some(d)));
+                finish_scatter(t, self.mode, f, r, Some(self.frozen))
             }
         }
     }
     fn is_combined(&self) -> bool {
         self.mode == EvalMode::Combined
     }
-    fn visit_combined<T: Term<D>>(self, t: &T) {
+    fn visit_combined<T: Term<D>>(self, t: &T) -> f64 {
         assert_eq!(self.mode, EvalMode::Combined, "a combined-mode shape");
         let (c, k, f, r) = (self.cells, self.kernel, &self.f, self.rates);
-        c.run_pair_scatter(k, f, &RhsScatter::<D, T, 0>::new(t, f, r, None));
-        finish_scatter(t, self.mode, f, r, None);
+        c.run_pair_scatter(k, f, &RhsScatter::<D, T, 0>::new(t, r, None));
+        finish_scatter(t, self.mode, f, r, None)
     }
 }
 

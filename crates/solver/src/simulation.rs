@@ -100,6 +100,10 @@ pub struct Simulation<D: Dim, K: Kernel, T: Term<D>> {
     frozen: RateArray<D>,
     /// Whether `frozen` belongs to the current step (no combined evaluation since).
     frozen_current: bool,
+    /// max |du/dt|² of the fluid in `rates` (+ `frozen`), when the evaluation
+    /// that wrote them took it (combined and split ones); `None` once the rates
+    /// change otherwise.
+    max_acc2: Option<f64>,
     rates_valid: bool,
     /// Index and state of every wall particle from the latest wall pre-pass
     /// (the indices listed anew with each neighbour list).
@@ -201,6 +205,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
             },
             frozen: RateArray::new(evolved),
             frozen_current: false,
+            max_acc2: None,
             rates_valid: false,
             wall_states: Vec::new(),
             renorm_out: if needs.any(Needs::RENORMALISATION) {
@@ -339,6 +344,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         retain_mask(&mut self.u_visc, &keep);
         self.rates.retain(&keep);
         self.frozen.retain(&keep);
+        self.max_acc2 = None;
         self.aux.retain(&keep);
         self.rebuild();
         self.state_changed();
@@ -423,7 +429,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         }
         let mut rates = std::mem::take(&mut self.rates);
         let mut frozen = std::mem::take(&mut self.frozen);
-        self.terms.with_shape(crate::fused::RhsVisitor {
+        let a2 = self.terms.with_shape(crate::fused::RhsVisitor {
             cells: &self.cells,
             kernel: &self.kernel,
             f: self.fields(),
@@ -438,6 +444,8 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
             EvalMode::Combined => self.frozen_current = false,
             EvalMode::StandardOnly => {}
         }
+        // A standard-only evaluation's bound would lack the frozen D.
+        self.max_acc2 = (mode != EvalMode::StandardOnly).then_some(a2);
         self.timers.pairs += t0.elapsed();
     }
 
@@ -459,8 +467,12 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         b
     }
 
-    /// Largest |du/dt| over fluid particles in the latest rates.
+    /// Largest |du/dt| over fluid particles in the latest rates (taken by the
+    /// pair pass that wrote them where it could).
     pub fn max_acceleration(&self) -> f64 {
+        if let Some(a2) = self.max_acc2 {
+            return a2.sqrt();
+        }
         (0..self.len())
             .into_par_iter()
             .with_min_len(4096)
@@ -516,6 +528,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> System<D> for Simulation<D, K, T> {
             frozen: self.frozen_current.then_some(&self.frozen),
             advance: &self.advance,
             evolved: self.evolved,
+            closure: (!self.evolved.p).then_some(self.config.eos),
         }
     }
 
@@ -540,6 +553,22 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> System<D> for Simulation<D, K, T> {
                 });
         }
         self.rates_valid = false;
+    }
+
+    fn state_advanced(&mut self) {
+        // The integrator applied the closure (`Parts::closure`) as it wrote.
+        self.rates_valid = false;
+    }
+
+    fn take_rates(&mut self, into: &mut RateArray<D>) {
+        // The next evaluation zeroes and writes every entry (`RhsScatter::new`).
+        if into.len() == self.rates.len() && into.stored() == self.rates.stored() {
+            std::mem::swap(into, &mut self.rates);
+            self.rates_valid = false;
+            self.max_acc2 = None;
+        } else {
+            into.copy_from(&self.rates);
+        }
     }
 
     fn keep_rates(&mut self) {

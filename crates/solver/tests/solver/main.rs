@@ -13,6 +13,7 @@ mod lost;
 mod riemann;
 mod scatter;
 mod shifting;
+mod step_paths;
 mod taylor_green;
 mod tensile_control;
 mod walls;
