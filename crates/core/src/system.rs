@@ -42,8 +42,11 @@ pub trait System<D: Dim> {
     fn state_changed(&mut self);
     /// Called after the integrator wrote the state through [`Parts`], with
     /// [`Parts::closure`] applied to every particle it advanced: marks the rates
-    /// stale. The default does all of [`System::state_changed`].
-    fn state_advanced(&mut self) {
+    /// stale; `moved_x` says whether the positions were written (a system may
+    /// then skip what depends on positions only, such as its check of the
+    /// neighbour list). The default does all of [`System::state_changed`].
+    fn state_advanced(&mut self, moved_x: bool) {
+        let _ = moved_x;
         self.state_changed();
     }
     /// Makes `into` the latest rates. The default copies them; a system may

@@ -39,7 +39,7 @@ pub fn step<D: Dim, S: System<D>>(
             r
         });
     }
-    sys.state_advanced();
+    sys.state_advanced(true);
     sys.set_time(t + dt);
     sys.evaluate(EvalMode::Combined);
     {
@@ -55,6 +55,6 @@ pub fn step<D: Dim, S: System<D>>(
             r
         });
     }
-    sys.state_advanced();
+    sys.state_advanced(false);
     sys.keep_rates();
 }

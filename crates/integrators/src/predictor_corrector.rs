@@ -20,7 +20,7 @@ pub fn step<D: Dim, S: System<D>>(sys: &mut S, dt: f64, w0: &mut State<D>) {
         let rates = parts.rates;
         apply_from_start(parts, w0, 0.5 * dt, |i| rates.get(i));
     }
-    sys.state_advanced();
+    sys.state_advanced(true);
     sys.set_time(t + 0.5 * dt);
     sys.evaluate(EvalMode::Combined);
     {
@@ -28,6 +28,6 @@ pub fn step<D: Dim, S: System<D>>(sys: &mut S, dt: f64, w0: &mut State<D>) {
         let rates = parts.rates;
         apply(parts, w0, dt, true, |i| rates.get(i));
     }
-    sys.state_advanced();
+    sys.state_advanced(true);
     sys.set_time(t + dt);
 }

@@ -42,7 +42,7 @@ pub fn step<D: Dim, S: System<D>>(sys: &mut S, dt: f64, w0: &mut State<D>, acc: 
     }
     // Stages 2 and 3 (weights 2), stage 4 (weight 1) with its final combination.
     for (stage, (t_eval, h_next)) in [(0.5, 0.5), (0.5, 1.0), (1.0, 1.0)].into_iter().enumerate() {
-        sys.state_advanced();
+        sys.state_advanced(true);
         sys.set_time(t + t_eval * dt);
         sys.evaluate(EvalMode::StandardOnly);
         let parts = sys.parts();
@@ -56,7 +56,7 @@ pub fn step<D: Dim, S: System<D>>(sys: &mut S, dt: f64, w0: &mut State<D>, acc: 
             });
         }
     }
-    sys.state_advanced();
+    sys.state_advanced(true);
     sys.set_time(t + dt);
 }
 

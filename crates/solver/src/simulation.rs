@@ -71,7 +71,9 @@ pub struct Timers {
 
 /// A weakly-compressible SPH system with the term set `T`, kernel `K`, in dimension `D`.
 pub struct Simulation<D: Dim, K: Kernel, T: Term<D>> {
-    /// Integrated fields.
+    /// Integrated fields. Code that writes them directly (not through an
+    /// integrator) calls [`System::state_changed`] afterwards: it closes the
+    /// pressure and makes the next step check the neighbour list.
     pub state: State<D>,
     /// Kind of each particle.
     pub kind: Vec<Kind>,
@@ -110,6 +112,9 @@ pub struct Simulation<D: Dim, K: Kernel, T: Term<D>> {
     wall_states: Vec<(u32, WallState<D>)>,
     renorm_out: Vec<RenormalisationOut<D>>,
     rebuilt_mid_step: bool,
+    /// The positions have not changed since the list check found no rebuild
+    /// due (the step's next check can be skipped).
+    x_checked: bool,
     surface_pass: FreeSurfacePass,
     delta_plus: Option<DeltaPlus>,
     needs: Needs,
@@ -214,6 +219,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
                 Vec::new()
             },
             rebuilt_mid_step: false,
+            x_checked: false,
             surface_pass,
             delta_plus,
             config,
@@ -297,16 +303,30 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         // A rebuild in the middle of the previous step (multi-stage integrators)
         // resets the list's reference positions but neither wraps nor reorders:
         // do both now.
-        if !self.rebuilt_mid_step && !self.cells.needs_rebuild(&self.state.x) {
+        if !self.rebuilt_mid_step && !self.list_check_due() {
             return;
         }
         self.rebuild();
+    }
+
+    /// Whether the neighbour list is due for a rebuild: the check against the
+    /// positions, skipped when they have not moved since a check found the list
+    /// fresh (kick-drift-kick's second half does not move them, and RK4's step
+    /// evaluates at the positions `begin_step` checked).
+    fn list_check_due(&mut self) -> bool {
+        if self.x_checked {
+            return false;
+        }
+        let due = self.cells.needs_rebuild(&self.state.x);
+        self.x_checked = !due;
+        due
     }
 
     /// Wraps periodic positions, rebuilds the list and reorders every
     /// per-particle array by cell.
     fn rebuild(&mut self) {
         self.rebuilt_mid_step = false;
+        self.x_checked = false;
         let t0 = Instant::now();
         let g = self.cells.grid.clone();
         self.state.x.par_iter_mut().for_each(|x| g.wrap(x, D::N));
@@ -485,7 +505,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
 
 impl<D: Dim, K: Kernel, T: Shaped<D>> System<D> for Simulation<D, K, T> {
     fn evaluate(&mut self, mode: EvalMode) {
-        if self.cells.needs_rebuild(&self.state.x) {
+        if self.list_check_due() {
             // Mid-step rebuild: no reordering (the integrator holds per-particle
             // buffers); positions are wrapped so that every particle is binned in
             // its own cell, and the next step starts with a full rebuild.
@@ -537,6 +557,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> System<D> for Simulation<D, K, T> {
     }
 
     fn state_changed(&mut self) {
+        self.x_checked = false;
         if !self.evolved.p {
             let eos = self.config.eos;
             let kind = &self.kind;
@@ -555,9 +576,10 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> System<D> for Simulation<D, K, T> {
         self.rates_valid = false;
     }
 
-    fn state_advanced(&mut self) {
+    fn state_advanced(&mut self, moved_x: bool) {
         // The integrator applied the closure (`Parts::closure`) as it wrote.
         self.rates_valid = false;
+        self.x_checked &= !moved_x;
     }
 
     fn take_rates(&mut self, into: &mut RateArray<D>) {

@@ -3,8 +3,8 @@
 //! exchange instead of a copy (`System::take_rates`), the pressure closure
 //! applied in the integrator's update sweep instead of a sweep of its own
 //! (`Parts::closure`, `System::state_advanced`), the start-of-step snapshot taken
-//! in the drift sweep, and the time step's largest acceleration taken by the pair
-//! pass.
+//! in the drift sweep, the time step's largest acceleration taken by the pair
+//! pass, and the neighbour-list check skipped where the positions did not move.
 
 use sph_core::{EvalMode, Kind, Parts, RatePair, State, System, Vector, D2};
 use sph_integrators::{Integrator, IntegratorKind};
