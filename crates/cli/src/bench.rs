@@ -158,25 +158,57 @@ fn print_comparison(all: &[(String, String, Rows)], steps: usize, warmup: f64) {
         base[0].1.particles, base[0].1.fluid_particles
     );
     println!(
-        "{:<16} {:>7} {:>9} {:>10} {:>9} {:>10} {:>8}",
-        "scheme", "threads", "M p-st/s", "cost/p-st", "dt (µs)", "cost/sim-s", "renorm %"
+        "{:<16} {:>7} {:>9} {:>10} {:>9} {:>10} {:>8} {:>7}",
+        "scheme",
+        "threads",
+        "M p-st/s",
+        "cost/p-st",
+        "dt (µs)",
+        "cost/sim-s",
+        "renorm %",
+        "steal %"
     );
     for (_, name, rows) in all {
         for ((t, r), (_, b)) in rows.iter().zip(base) {
             println!(
-                "{:<16} {:>7} {:>9.3} {:>10.2} {:>9.2} {:>10.2} {:>8.1}",
+                "{:<16} {:>7} {:>9.3} {:>10.2} {:>9.2} {:>10.2} {:>8.1} {:>7}",
                 name,
                 t,
                 r.particle_steps_per_second / 1e6,
                 relative_step_cost(r, b),
                 1e6 * r.simulated_span / r.steps as f64,
                 relative_time_cost(r, b),
-                100.0 * r.renormalisation_seconds / r.seconds
+                100.0 * r.renormalisation_seconds / r.seconds,
+                steal_percent(r)
             );
         }
     }
     println!("cost/p-st: seconds per particle-step relative to {BASELINE}; cost/sim-s: seconds per simulated second relative to {BASELINE}");
+    warn_steal(all.iter().flat_map(|(_, _, rows)| rows));
 }
+
+/// The steal column: per cent of the timed threads' wall time the host took.
+fn steal_percent(r: &sph_solver::BenchResult) -> String {
+    r.steal_fraction
+        .map_or("n/a".to_string(), |f| format!("{:.1}", 100.0 * f))
+}
+
+/// A line under the table when the host of this virtual machine took more than
+/// [`STEAL_WARNING`] of a timing's CPU time.
+fn warn_steal<'a>(rows: impl Iterator<Item = &'a (usize, sph_solver::BenchResult)>) {
+    let worst = rows
+        .filter_map(|(_, r)| r.steal_fraction)
+        .fold(0.0f64, f64::max);
+    if worst > STEAL_WARNING {
+        println!(
+            "note: the host took up to {:.0} % of the timed threads' CPU time (steal): these timings measure its load too; repeat them for figures to compare",
+            100.0 * worst
+        );
+    }
+}
+
+/// Steal share above which `sph bench` flags its timings.
+const STEAL_WARNING: f64 = 0.05;
 
 fn print_one(scene: &str, scheme: &str, rows: &Rows, steps: usize, warmup: f64) {
     println!(
@@ -188,10 +220,10 @@ fn print_one(scene: &str, scheme: &str, rows: &Rows, steps: usize, warmup: f64) 
         rows[0].1.neighbour_builds, rows[0].1.mean_list_entries
     );
     println!("seconds per stage of the timed steps:");
-    println!("threads  M particle-steps/s  RHS/s    neighbours  walls   renorm  shifting  pairs   bound   other   peak B/particle  data B/particle");
+    println!("threads  M particle-steps/s  RHS/s    neighbours  walls   renorm  shifting  pairs   bound   other   peak B/particle  data B/particle  steal %");
     for (t, r) in rows {
         println!(
-            "{t:>7}  {:>18.3}  {:>7.1}  {:>10.3}  {:>6.3}  {:>6.3}  {:>8.3}  {:>6.3}  {:>6.3}  {:>6.3}  {:>15}  {:>15}",
+            "{t:>7}  {:>18.3}  {:>7.1}  {:>10.3}  {:>6.3}  {:>6.3}  {:>8.3}  {:>6.3}  {:>6.3}  {:>6.3}  {:>15}  {:>15}  {:>7}",
             r.particle_steps_per_second / 1e6,
             r.rhs_evaluations_per_second,
             r.neighbours_seconds,
@@ -204,7 +236,8 @@ fn print_one(scene: &str, scheme: &str, rows: &Rows, steps: usize, warmup: f64) 
             r.peak_bytes_per_particle
                 .map_or("n/a".to_string(), |b| format!("{b:.0}")),
             r.data_bytes_per_particle
-                .map_or("n/a".to_string(), |b| format!("{b:.0}"))
+                .map_or("n/a".to_string(), |b| format!("{b:.0}")),
+            steal_percent(r)
         );
     }
     for (t, r) in rows.iter().filter(|(t, _)| *t > 1) {
@@ -213,6 +246,7 @@ fn print_one(scene: &str, scheme: &str, rows: &Rows, steps: usize, warmup: f64) 
             r.scatter_first_phase_tasks, r.scatter_second_phase_tasks, r.scatter_modelled_speedup
         );
     }
+    warn_steal(rows.iter());
     if rows.len() > 1 {
         let (t1, r1) = &rows[0];
         let (tn, rn) = &rows[rows.len() - 1];

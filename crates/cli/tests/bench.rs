@@ -78,6 +78,11 @@ fn bench_reports_stages_and_memory_per_particle() {
                 b(&plain)
             );
         }
+        // The host's share of the timing's CPU time: a fraction, 0 on bare metal.
+        for r in [&plain, &shifted] {
+            let s = r["steal_fraction"].as_f64().expect("Linux reports it");
+            assert!((0.0..=1.0).contains(&s), "{r}");
+        }
     }
 }
 

@@ -22,6 +22,7 @@ pub mod runner;
 pub mod setup;
 pub mod simulation;
 pub mod slots;
+pub mod steal;
 pub mod taylor_green;
 pub mod term_cost;
 
@@ -365,6 +366,11 @@ pub struct BenchResult {
     /// so these are the arrays of the loop; memory the set-up freed but the
     /// allocator kept counts too, so it is an upper bound.
     pub data_bytes_per_particle: Option<f64>,
+    /// The share of the timed threads' wall time that the host of a virtual
+    /// machine ran something else on their CPUs ([`steal`]; `None` where the OS
+    /// does not report it): above a few per cent the timing measures the host's
+    /// load too.
+    pub steal_fraction: Option<f64>,
 }
 
 /// One step of a preset simulation as `sph run` takes it (time-step bound,
@@ -441,6 +447,7 @@ fn bench_with<D: Dim, K: Kernel>(
         let e0 = sim.evaluations;
         let b0 = sim.cells.builds();
         let sim_t0 = sim.time();
+        let stolen0 = steal::stolen_seconds();
         let t0 = std::time::Instant::now();
         pool.install(|| {
             for _ in 0..steps {
@@ -448,6 +455,9 @@ fn bench_with<D: Dim, K: Kernel>(
             }
         });
         let seconds = t0.elapsed().as_secs_f64();
+        let steal_fraction = stolen0
+            .zip(steal::stolen_seconds())
+            .map(|(a, b)| steal::fraction(a, b, t, seconds));
         let plan = pool.install(|| sim.cells.scatter_summary());
         let evals = sim.evaluations - e0;
         let n = sim.len();
@@ -488,6 +498,7 @@ fn bench_with<D: Dim, K: Kernel>(
                 other_seconds: (seconds - staged.as_secs_f64()).max(0.0),
                 peak_bytes_per_particle: peak,
                 data_bytes_per_particle: data,
+                steal_fraction,
                 simulated_time: sim.time(),
                 simulated_span: sim.time() - sim_t0,
             },
