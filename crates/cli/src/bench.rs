@@ -28,6 +28,10 @@ pub struct BenchArgs {
     /// rebuild rate are developed (0.2 s: the dam-break surge is under way).
     #[arg(long, default_value_t = 0.2)]
     pub warmup: f64,
+    /// Rounds that alternate the thread counts (1, 2, 1, 2, ...); each count
+    /// reports its median round, and the table lists every round's figure.
+    #[arg(long, default_value_t = 1)]
+    pub rounds: usize,
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -76,7 +80,14 @@ pub fn bench(a: BenchArgs) -> ExitCode {
         if compare && !a.json {
             eprintln!("timing {name} ...");
         }
-        match sph_solver::bench_scene(&scene, &scheme, a.warmup, a.steps, &threads) {
+        match sph_solver::bench_scene_rounds(
+            &scene,
+            &scheme,
+            a.warmup,
+            a.steps,
+            &threads,
+            a.rounds.max(1),
+        ) {
             Ok(r) => all.push((scene.name.clone(), scheme.name.clone(), r)),
             Err(e) => {
                 eprintln!("error: {name}: {e}");
@@ -247,14 +258,40 @@ fn print_one(scene: &str, scheme: &str, rows: &Rows, steps: usize, warmup: f64) 
         );
     }
     warn_steal(rows.iter());
+    for (t, r) in rows.iter().filter(|(_, r)| r.rounds > 1) {
+        let figures: Vec<String> = r
+            .round_particle_steps_per_second
+            .iter()
+            .map(|x| format!("{:.3}", x / 1e6))
+            .collect();
+        println!(
+            "{t} thread(s), M particle-steps/s of the {} rounds in order (the table gives the median round): {}",
+            r.rounds,
+            figures.join(", ")
+        );
+    }
     if rows.len() > 1 {
         let (t1, r1) = &rows[0];
         let (tn, rn) = &rows[rows.len() - 1];
         let eff =
             rn.particle_steps_per_second / r1.particle_steps_per_second / (*tn as f64 / *t1 as f64);
+        let of = if r1.rounds > 1 {
+            format!(" (medians of {} alternating rounds)", r1.rounds)
+        } else {
+            String::new()
+        };
         println!(
-            "parallel efficiency {t1} → {tn} threads: {:.0} %",
+            "parallel efficiency {t1} → {tn} threads: {:.0} %{of}",
             100.0 * eff
         );
+        // Per second of CPU time the threads received: what the host took removed.
+        if let (Some(s1), Some(sn)) = (r1.steal_fraction, rn.steal_fraction) {
+            if s1.max(sn) > STEAL_WARNING && s1 < 1.0 && sn < 1.0 {
+                println!(
+                    "over the CPU time the threads received (steal removed): {:.0} %",
+                    100.0 * eff * (1.0 - s1) / (1.0 - sn)
+                );
+            }
+        }
     }
 }

@@ -8,6 +8,11 @@ fn bench(scheme: &str) -> serde_json::Value {
 }
 
 fn bench_on(scheme: &str, threads: &str) -> serde_json::Value {
+    bench_rows(scheme, threads, "1")[0]["result"].clone()
+}
+
+/// Every row of `sph bench --json` (one per thread count).
+fn bench_rows(scheme: &str, threads: &str, rounds: &str) -> Vec<serde_json::Value> {
     let out = Command::new(env!("CARGO_BIN_EXE_sph"))
         .current_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."))
         .args([
@@ -22,6 +27,8 @@ fn bench_on(scheme: &str, threads: &str) -> serde_json::Value {
             "20",
             "--warmup",
             "0.01",
+            "--rounds",
+            rounds,
             "--json",
         ])
         .output()
@@ -31,8 +38,7 @@ fn bench_on(scheme: &str, threads: &str) -> serde_json::Value {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
-    v[0]["result"].clone()
+    serde_json::from_slice(&out.stdout).expect("JSON")
 }
 
 #[test]
@@ -101,4 +107,27 @@ fn bench_reports_the_plan_of_the_parallel_pair_pass() {
     );
     let s = two["scatter_modelled_speedup"].as_f64().unwrap();
     assert!(s > 1.5 && s <= 2.0, "{two}");
+}
+
+#[test]
+fn bench_alternates_rounds_and_reports_each_counts_median() {
+    let rows = bench_rows("plain-wcsph", "1,2", "3");
+    assert_eq!(rows.len(), 2);
+    for row in &rows {
+        let r = &row["result"];
+        assert_eq!(r["rounds"].as_u64(), Some(3), "{r}");
+        let mut all: Vec<f64> = r["round_particle_steps_per_second"]
+            .as_array()
+            .expect("every round")
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        assert_eq!(all.len(), 3);
+        all.sort_by(f64::total_cmp);
+        // The row is the median round, its stage times with it.
+        assert_eq!(r["particle_steps_per_second"].as_f64(), Some(all[1]), "{r}");
+        let seconds = r["seconds"].as_f64().unwrap();
+        let n = r["particles"].as_f64().unwrap() * r["steps"].as_f64().unwrap();
+        approx::assert_relative_eq!(n / seconds, all[1], max_relative = 1e-12);
+    }
 }

@@ -9,6 +9,7 @@
 //!   scheme in Rust code (see `examples/`).
 
 mod assemble;
+mod bench;
 pub mod channel_flows;
 pub mod drops;
 mod flow_bound;
@@ -26,6 +27,8 @@ pub mod steal;
 pub mod taylor_green;
 pub mod term_cost;
 
+use bench::bench_with;
+pub use bench::BenchResult;
 pub use channel_flows::ChannelFlow;
 pub use drops::{DropState, FreeDrop};
 pub use lost::Lost;
@@ -309,70 +312,6 @@ fn run_with<D: Dim, K: Kernel, O: Observer<D> + ?Sized>(
     })
 }
 
-/// Throughput of a fixed number of steps.
-#[derive(Clone, Debug, serde::Serialize)]
-pub struct BenchResult {
-    /// All particles.
-    pub particles: usize,
-    /// Fluid particles.
-    pub fluid_particles: usize,
-    /// Timed steps.
-    pub steps: usize,
-    /// Right-hand-side evaluations in the timed steps.
-    pub rhs_evaluations: usize,
-    /// Neighbour-list builds in the timed steps.
-    pub neighbour_builds: usize,
-    /// Mean Verlet-list entries per particle (neighbours within the support plus skin).
-    pub mean_list_entries: f64,
-    /// Tasks of the first phase of the scatter pair pass over the last list (1: serial).
-    pub scatter_first_phase_tasks: usize,
-    /// Tasks of its second phase (the seams between the first phase's parts).
-    pub scatter_second_phase_tasks: usize,
-    /// The speedup its plan is estimated to give over one thread, list entries
-    /// taken as the work (`sph_neighbours::ScatterSummary`).
-    pub scatter_modelled_speedup: f64,
-    /// Simulated time at the end of the timed steps.
-    pub simulated_time: f64,
-    /// Simulated time advanced during the timed steps.
-    pub simulated_span: f64,
-    /// Seconds of the timed steps.
-    pub seconds: f64,
-    /// particles × steps / seconds.
-    pub particle_steps_per_second: f64,
-    /// Right-hand-side evaluations per second.
-    pub rhs_evaluations_per_second: f64,
-    /// Seconds in neighbour search and reordering.
-    pub neighbours_seconds: f64,
-    /// Seconds in the wall pre-pass.
-    pub walls_seconds: f64,
-    /// Seconds in the renormalisation pre-pass.
-    pub renormalisation_seconds: f64,
-    /// Seconds in the free-surface detection and shifting pre-passes.
-    pub shifting_seconds: f64,
-    /// Seconds in the fused pair pass.
-    pub pairs_seconds: f64,
-    /// Seconds in the pair sweep of the flow-dependent time-step bound (δ-LES).
-    pub flow_bound_seconds: f64,
-    /// Seconds outside the timed stages: time-step bound, integrator updates, EOS.
-    pub other_seconds: f64,
-    /// Peak resident memory of the simulation in its time loop, per particle
-    /// (bytes): the process's high-water mark over the warm-up and timed steps
-    /// (reset after the build) minus its resident size before the build (`None`
-    /// where the OS does not report it).
-    pub peak_bytes_per_particle: Option<f64>,
-    /// The simulation's data per particle (bytes): the process's anonymous
-    /// resident memory after the timed steps minus before the build, without the
-    /// executable's pages that the peak counts. The time loop does not allocate,
-    /// so these are the arrays of the loop; memory the set-up freed but the
-    /// allocator kept counts too, so it is an upper bound.
-    pub data_bytes_per_particle: Option<f64>,
-    /// The share of the timed threads' wall time that the host of a virtual
-    /// machine ran something else on their CPUs ([`steal`]; `None` where the OS
-    /// does not report it): above a few per cent the timing measures the host's
-    /// load too.
-    pub steal_fraction: Option<f64>,
-}
-
 /// One step of a preset simulation as `sph run` takes it (time-step bound,
 /// integrator, filters and checks after the step), without output; evaluates the
 /// initial rates.
@@ -411,98 +350,25 @@ pub fn bench_scene(
     steps: usize,
     threads: &[usize],
 ) -> Result<Vec<(usize, BenchResult)>, String> {
-    dispatch!(
-        scene,
-        scheme,
-        bench_with,
-        (scene, scheme, warmup, steps, threads)
-    )
+    bench_scene_rounds(scene, scheme, warmup, steps, threads, 1)
 }
 
-fn bench_with<D: Dim, K: Kernel>(
+/// [`bench_scene`] in `rounds` rounds that alternate the thread counts (1, 2, 1,
+/// 2, ... for `threads = [1, 2]`), so that every count sees the machine over the
+/// same span; each count's result is its median round
+/// ([`BenchResult::round_particle_steps_per_second`] lists them all).
+pub fn bench_scene_rounds(
     scene: &Scene,
     scheme: &SchemeSpec,
     warmup: f64,
     steps: usize,
     threads: &[usize],
+    rounds: usize,
 ) -> Result<Vec<(usize, BenchResult)>, String> {
-    use sph_core::System;
-    let base = memory::resident();
-    let base_anon = memory::anonymous();
-    let mut sim = build::<D, K>(scene, scheme)?;
-    // The peak of the time loop: the simulation's arrays and what the loop
-    // allocates, not the transient buffers of the particle generation.
-    memory::reset_peak();
-    let mut step = stepper(scene, scheme, &mut sim);
-    while sim.time() < warmup {
-        step(&mut sim);
-    }
-    let mut out = Vec::new();
-    for &t in threads {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(t.max(1))
-            .build()
-            .map_err(|e| e.to_string())?;
-        sim.timers = Timers::default();
-        let e0 = sim.evaluations;
-        let b0 = sim.cells.builds();
-        let sim_t0 = sim.time();
-        let stolen0 = steal::stolen_seconds();
-        let t0 = std::time::Instant::now();
-        pool.install(|| {
-            for _ in 0..steps {
-                step(&mut sim);
-            }
-        });
-        let seconds = t0.elapsed().as_secs_f64();
-        let steal_fraction = stolen0
-            .zip(steal::stolen_seconds())
-            .map(|(a, b)| steal::fraction(a, b, t, seconds));
-        let plan = pool.install(|| sim.cells.scatter_summary());
-        let evals = sim.evaluations - e0;
-        let n = sim.len();
-        let tm = &sim.timers;
-        let staged =
-            tm.neighbours + tm.walls + tm.renormalisation + tm.shifting + tm.pairs + tm.flow_bound;
-        let peak = base
-            .zip(memory::peak())
-            .map(|(b, p)| p.saturating_sub(b) as f64 / n as f64);
-        let data = base_anon
-            .zip(memory::anonymous())
-            .map(|(b, a)| a.saturating_sub(b) as f64 / n as f64);
-        out.push((
-            t,
-            BenchResult {
-                particles: n,
-                fluid_particles: sim
-                    .kind
-                    .iter()
-                    .filter(|k| **k == sph_core::Kind::Fluid)
-                    .count(),
-                steps,
-                rhs_evaluations: evals,
-                neighbour_builds: sim.cells.builds() - b0,
-                mean_list_entries: sim.cells.list_len() as f64 / n as f64,
-                scatter_first_phase_tasks: plan.map_or(1, |p| p.first_phase_tasks),
-                scatter_second_phase_tasks: plan.map_or(0, |p| p.second_phase_tasks),
-                scatter_modelled_speedup: plan.map_or(1.0, |p| p.modelled_speedup),
-                seconds,
-                particle_steps_per_second: n as f64 * steps as f64 / seconds,
-                rhs_evaluations_per_second: evals as f64 / seconds,
-                neighbours_seconds: sim.timers.neighbours.as_secs_f64(),
-                walls_seconds: sim.timers.walls.as_secs_f64(),
-                renormalisation_seconds: sim.timers.renormalisation.as_secs_f64(),
-                shifting_seconds: sim.timers.shifting.as_secs_f64(),
-                pairs_seconds: sim.timers.pairs.as_secs_f64(),
-                flow_bound_seconds: sim.timers.flow_bound.as_secs_f64(),
-                other_seconds: (seconds - staged.as_secs_f64()).max(0.0),
-                peak_bytes_per_particle: peak,
-                data_bytes_per_particle: data,
-                steal_fraction,
-                simulated_time: sim.time(),
-                simulated_span: sim.time() - sim_t0,
-            },
-        ));
-    }
-    Ok(out)
+    dispatch!(
+        scene,
+        scheme,
+        bench_with,
+        (scene, scheme, warmup, steps, threads, rounds)
+    )
 }

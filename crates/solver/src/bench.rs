@@ -1,0 +1,260 @@
+//! The benchmark of `sph bench`: a preset simulation warmed up, then timed under
+//! each thread count, in rounds that alternate the counts.
+
+use crate::{build, memory, steal, stepper, Simulation, StandardTerms, Timers};
+use sph_core::{Dim, System};
+use sph_kernels::Kernel;
+use sph_scene::{Scene, SchemeSpec};
+
+/// Throughput of a fixed number of steps.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct BenchResult {
+    /// All particles.
+    pub particles: usize,
+    /// Fluid particles.
+    pub fluid_particles: usize,
+    /// Timed steps.
+    pub steps: usize,
+    /// Right-hand-side evaluations in the timed steps.
+    pub rhs_evaluations: usize,
+    /// Neighbour-list builds in the timed steps.
+    pub neighbour_builds: usize,
+    /// Mean Verlet-list entries per particle (neighbours within the support plus skin).
+    pub mean_list_entries: f64,
+    /// Tasks of the first phase of the scatter pair pass over the last list (1: serial).
+    pub scatter_first_phase_tasks: usize,
+    /// Tasks of its second phase (the seams between the first phase's parts).
+    pub scatter_second_phase_tasks: usize,
+    /// The speedup its plan is estimated to give over one thread, list entries
+    /// taken as the work (`sph_neighbours::ScatterSummary`).
+    pub scatter_modelled_speedup: f64,
+    /// Simulated time at the end of the timed steps.
+    pub simulated_time: f64,
+    /// Simulated time advanced during the timed steps.
+    pub simulated_span: f64,
+    /// Seconds of the timed steps.
+    pub seconds: f64,
+    /// particles × steps / seconds.
+    pub particle_steps_per_second: f64,
+    /// Right-hand-side evaluations per second.
+    pub rhs_evaluations_per_second: f64,
+    /// Seconds in neighbour search and reordering.
+    pub neighbours_seconds: f64,
+    /// Seconds in the wall pre-pass.
+    pub walls_seconds: f64,
+    /// Seconds in the renormalisation pre-pass.
+    pub renormalisation_seconds: f64,
+    /// Seconds in the free-surface detection and shifting pre-passes.
+    pub shifting_seconds: f64,
+    /// Seconds in the fused pair pass.
+    pub pairs_seconds: f64,
+    /// Seconds in the pair sweep of the flow-dependent time-step bound (δ-LES).
+    pub flow_bound_seconds: f64,
+    /// Seconds outside the timed stages: time-step bound, integrator updates, EOS.
+    pub other_seconds: f64,
+    /// Peak resident memory of the simulation in its time loop, per particle
+    /// (bytes): the process's high-water mark over the warm-up and timed steps
+    /// (reset after the build) minus its resident size before the build (`None`
+    /// where the OS does not report it).
+    pub peak_bytes_per_particle: Option<f64>,
+    /// The simulation's data per particle (bytes): the process's anonymous
+    /// resident memory after the timed steps minus before the build, without the
+    /// executable's pages that the peak counts. The time loop does not allocate,
+    /// so these are the arrays of the loop; memory the set-up freed but the
+    /// allocator kept counts too, so it is an upper bound.
+    pub data_bytes_per_particle: Option<f64>,
+    /// The share of the timed threads' wall time that the host of a virtual
+    /// machine ran something else on their CPUs ([`steal`]; `None` where the OS
+    /// does not report it): above a few per cent the timing measures the host's
+    /// load too.
+    pub steal_fraction: Option<f64>,
+    /// Rounds timed ([`crate::bench_scene_rounds`]); this result is the median one.
+    pub rounds: usize,
+    /// Particle-steps per second of every round, in the order they ran.
+    pub round_particle_steps_per_second: Vec<f64>,
+}
+
+/// The benchmark of [`crate::bench_scene_rounds`] for dimension `D` and kernel `K`.
+pub(crate) fn bench_with<D: Dim, K: Kernel>(
+    scene: &Scene,
+    scheme: &SchemeSpec,
+    warmup: f64,
+    steps: usize,
+    threads: &[usize],
+    rounds: usize,
+) -> Result<Vec<(usize, BenchResult)>, String> {
+    let base = Base {
+        resident: memory::resident(),
+        anonymous: memory::anonymous(),
+    };
+    let mut sim = build::<D, K>(scene, scheme)?;
+    // The peak of the time loop: the simulation's arrays and what the loop
+    // allocates, not the transient buffers of the particle generation.
+    memory::reset_peak();
+    let mut step = stepper(scene, scheme, &mut sim);
+    while sim.time() < warmup {
+        step(&mut sim);
+    }
+    let pools = threads
+        .iter()
+        .map(|&t| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(t.max(1))
+                .build()
+                .map_err(|e| e.to_string())
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut all: Vec<Vec<BenchResult>> = vec![Vec::new(); threads.len()];
+    for _ in 0..rounds.max(1) {
+        for ((&t, pool), rows) in threads.iter().zip(&pools).zip(all.iter_mut()) {
+            rows.push(time_steps(&mut sim, &mut step, pool, t, steps, base));
+        }
+    }
+    Ok(threads
+        .iter()
+        .zip(all)
+        .map(|(&t, rows)| (t, median_round(rows)))
+        .collect())
+}
+
+/// The process's memory before the build.
+#[derive(Copy, Clone)]
+struct Base {
+    resident: Option<u64>,
+    anonymous: Option<u64>,
+}
+
+/// One timing: `steps` steps on `pool` (of `t` threads).
+fn time_steps<D: Dim, K: Kernel>(
+    sim: &mut Simulation<D, K, StandardTerms<D>>,
+    step: &mut (impl FnMut(&mut Simulation<D, K, StandardTerms<D>>) + Send),
+    pool: &rayon::ThreadPool,
+    t: usize,
+    steps: usize,
+    base: Base,
+) -> BenchResult {
+    sim.timers = Timers::default();
+    let e0 = sim.evaluations;
+    let b0 = sim.cells.builds();
+    let sim_t0 = sim.time();
+    let stolen0 = steal::stolen_seconds();
+    let t0 = std::time::Instant::now();
+    pool.install(|| {
+        for _ in 0..steps {
+            step(sim);
+        }
+    });
+    let seconds = t0.elapsed().as_secs_f64();
+    let steal_fraction = stolen0
+        .zip(steal::stolen_seconds())
+        .map(|(a, b)| steal::fraction(a, b, t, seconds));
+    let plan = pool.install(|| sim.cells.scatter_summary());
+    let evals = sim.evaluations - e0;
+    let n = sim.len();
+    let tm = &sim.timers;
+    let staged =
+        tm.neighbours + tm.walls + tm.renormalisation + tm.shifting + tm.pairs + tm.flow_bound;
+    let per_particle = |b: Option<u64>, now: Option<u64>| {
+        b.zip(now)
+            .map(|(b, p)| p.saturating_sub(b) as f64 / n as f64)
+    };
+    let particle_steps_per_second = n as f64 * steps as f64 / seconds;
+    BenchResult {
+        particles: n,
+        fluid_particles: sim
+            .kind
+            .iter()
+            .filter(|k| **k == sph_core::Kind::Fluid)
+            .count(),
+        steps,
+        rhs_evaluations: evals,
+        neighbour_builds: sim.cells.builds() - b0,
+        mean_list_entries: sim.cells.list_len() as f64 / n as f64,
+        scatter_first_phase_tasks: plan.map_or(1, |p| p.first_phase_tasks),
+        scatter_second_phase_tasks: plan.map_or(0, |p| p.second_phase_tasks),
+        scatter_modelled_speedup: plan.map_or(1.0, |p| p.modelled_speedup),
+        seconds,
+        particle_steps_per_second,
+        rhs_evaluations_per_second: evals as f64 / seconds,
+        neighbours_seconds: tm.neighbours.as_secs_f64(),
+        walls_seconds: tm.walls.as_secs_f64(),
+        renormalisation_seconds: tm.renormalisation.as_secs_f64(),
+        shifting_seconds: tm.shifting.as_secs_f64(),
+        pairs_seconds: tm.pairs.as_secs_f64(),
+        flow_bound_seconds: tm.flow_bound.as_secs_f64(),
+        other_seconds: (seconds - staged.as_secs_f64()).max(0.0),
+        peak_bytes_per_particle: per_particle(base.resident, memory::peak()),
+        data_bytes_per_particle: per_particle(base.anonymous, memory::anonymous()),
+        steal_fraction,
+        rounds: 1,
+        round_particle_steps_per_second: vec![particle_steps_per_second],
+        simulated_time: sim.time(),
+        simulated_span: sim.time() - sim_t0,
+    }
+}
+
+/// The round of median particle-steps/s (the lower of the two middle ones for an
+/// even count), with every round's figure beside it.
+fn median_round(mut rows: Vec<BenchResult>) -> BenchResult {
+    let figures: Vec<f64> = rows.iter().map(|r| r.particle_steps_per_second).collect();
+    let mut order: Vec<usize> = (0..rows.len()).collect();
+    order.sort_by(|&a, &b| figures[a].total_cmp(&figures[b]));
+    let mut r = rows.swap_remove(order[(order.len() - 1) / 2]);
+    r.rounds = figures.len();
+    r.round_particle_steps_per_second = figures;
+    r
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(x: f64) -> BenchResult {
+        BenchResult {
+            particles: 1,
+            fluid_particles: 1,
+            steps: 1,
+            rhs_evaluations: 1,
+            neighbour_builds: 0,
+            mean_list_entries: 0.0,
+            scatter_first_phase_tasks: 1,
+            scatter_second_phase_tasks: 0,
+            scatter_modelled_speedup: 1.0,
+            simulated_time: 0.0,
+            simulated_span: 0.0,
+            seconds: 1.0 / x,
+            particle_steps_per_second: x,
+            rhs_evaluations_per_second: x,
+            neighbours_seconds: 0.0,
+            walls_seconds: 0.0,
+            renormalisation_seconds: 0.0,
+            shifting_seconds: 0.0,
+            pairs_seconds: 0.0,
+            flow_bound_seconds: 0.0,
+            other_seconds: 0.0,
+            peak_bytes_per_particle: None,
+            data_bytes_per_particle: None,
+            steal_fraction: None,
+            rounds: 1,
+            round_particle_steps_per_second: vec![x],
+        }
+    }
+
+    #[test]
+    fn the_median_round_is_reported_with_every_round() {
+        let r = median_round([5.0, 1.0, 4.0, 2.0, 3.0].map(row).to_vec());
+        assert_eq!(r.particle_steps_per_second, 3.0);
+        assert_eq!(r.seconds, 1.0 / 3.0);
+        assert_eq!(r.rounds, 5);
+        assert_eq!(
+            r.round_particle_steps_per_second,
+            vec![5.0, 1.0, 4.0, 2.0, 3.0]
+        );
+        // Even count: the lower middle.
+        assert_eq!(
+            median_round([4.0, 1.0, 3.0, 2.0].map(row).to_vec()).particle_steps_per_second,
+            2.0
+        );
+        assert_eq!(median_round(vec![row(7.0)]).rounds, 1);
+    }
+}
