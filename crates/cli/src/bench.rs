@@ -253,8 +253,8 @@ fn print_one(scene: &str, scheme: &str, rows: &Rows, steps: usize, warmup: f64) 
     }
     for (t, r) in rows.iter().filter(|(t, _)| *t > 1) {
         println!(
-            "pair pass on {t} threads: {} parts, then {} seam tasks; estimated speedup {:.2} (swept list entries as work)",
-            r.scatter_first_phase_tasks, r.scatter_second_phase_tasks, r.scatter_modelled_speedup
+            "pair pass on {t} threads ({}): {} tasks, then {}; estimated speedup {:.2} (swept list entries as work)",
+            r.scatter_plan, r.scatter_first_phase_tasks, r.scatter_second_phase_tasks, r.scatter_modelled_speedup
         );
     }
     warn_steal(rows.iter());

@@ -1,6 +1,6 @@
 //! The pair loop: executes a [`PairPass`] over all particles in parallel.
 
-use crate::plan::{LinearPlan, Prefix, MAX_PARTS, MIN_PART};
+use crate::plan::{ColourPlan, LinearPlan, Prefix, MAX_PARTS, MIN_PART};
 use crate::CellList;
 use rayon::prelude::*;
 use sph_core::{Dim, Fields, PairGeom, PairPass, PairScatter};
@@ -21,6 +21,7 @@ const MIN_LEN: usize = 128;
 pub(crate) enum Plan {
     Serial,
     Linear(LinearPlan),
+    Colour(ColourPlan),
     Ring(usize),
 }
 
@@ -79,9 +80,12 @@ pub(crate) fn fill_swept(
 pub struct ScatterSummary {
     /// Threads of the pool it was planned for.
     pub threads: usize,
+    /// The plan: `serial`, `seams` (parts, then their seams), `two colours`
+    /// (the even parts, then the odd ones) or `ring` (a periodic set).
+    pub kind: &'static str,
     /// Tasks of the first phase (1: serial).
     pub first_phase_tasks: usize,
-    /// Tasks of the second phase, the seams.
+    /// Tasks of the second phase: the seams, or the odd parts of a two-colour plan.
     pub second_phase_tasks: usize,
     /// Serial work over the estimated time of the two phases, the work of a
     /// task taken as the list entries of its swept particles and each task run
@@ -215,8 +219,11 @@ impl<D: Dim> CellList<D> {
     /// entries j > i only, up to i's reach (recorded by the list build). On
     /// several threads the set is cut into parts balanced by list entries, run
     /// in two phases whose tasks never add to one particle at the same time
-    /// (`crate::plan`): first each part up to the first particle whose reach
-    /// leaves it, then the rest of each part, its seam.
+    /// (`crate::plan`): either first each part up to the first particle whose
+    /// reach leaves it, then the rest of each part, its seam; or, where every
+    /// part is longer than the overhang of the one before it, the even parts
+    /// whole, then the odd ones (two colours, no seams). The plan estimated
+    /// fastest is taken.
     ///
     /// In a periodic set the wrap-around pairs join the two ends of the index
     /// range, so the reaches near index 0 span the whole set; closed into a
@@ -249,6 +256,16 @@ impl<D: Dim> CellList<D> {
                         self.scatter_range(kernel, f, pass, r.start, r.end);
                     }
                 });
+            }
+            Plan::Colour(plan) => {
+                for c in 0..2 {
+                    (0..(plan.parts() - c).div_ceil(2))
+                        .into_par_iter()
+                        .for_each(|k| {
+                            let r = plan.part(2 * k + c);
+                            self.scatter_range(kernel, f, pass, r.start, r.end);
+                        });
+                }
             }
             &Plan::Ring(parts) => {
                 let b = self.ring_offset.max(1);
@@ -293,14 +310,31 @@ impl<D: Dim> CellList<D> {
         let threads = rayon::current_num_threads();
         let st = self.work_prefix();
         let total = st.at(n);
-        let (first, second, cost) = match &*self.current_plan(n) {
-            Plan::Serial => (1, 0, total),
-            Plan::Linear(p) => (p.parts(), p.groups(), p.cost(threads, |r| st.work(r))),
+        let (kind, first, second, cost) = match &*self.current_plan(n) {
+            Plan::Serial => ("serial", 1, 0, total),
+            Plan::Linear(p) => (
+                "seams",
+                p.parts(),
+                p.groups(),
+                p.cost(threads, |r| st.work(r)),
+            ),
+            Plan::Colour(p) => (
+                "two colours",
+                p.parts().div_ceil(2),
+                p.parts() / 2,
+                p.cost(threads, |r| st.work(r)),
+            ),
             // Parts of equal entries, seams of 2b particles: not modelled.
-            &Plan::Ring(parts) => (parts, parts, total.div_ceil(threads.min(parts) as u64)),
+            &Plan::Ring(parts) => (
+                "ring",
+                parts,
+                parts,
+                total.div_ceil(threads.min(parts) as u64),
+            ),
         };
         Some(ScatterSummary {
             threads,
+            kind,
             first_phase_tasks: first,
             second_phase_tasks: second,
             modelled_speedup: total as f64 / cost.max(1) as f64,
@@ -334,6 +368,7 @@ impl<D: Dim> CellList<D> {
         match self.scatter_plan(n) {
             Plan::Serial => 1,
             Plan::Linear(plan) => plan.parts(),
+            Plan::Colour(plan) => plan.parts(),
             Plan::Ring(parts) => parts,
         }
     }
@@ -371,7 +406,17 @@ impl<D: Dim> CellList<D> {
             })
             .min_by_key(|p| p.cost(threads, work))
             .expect("at least two parts");
-        Plan::Linear(plan)
+        // Two colours of whole parts, where the parts outgrow the reaches: an
+        // even count, at least two parts per thread so that each phase has work
+        // for every thread.
+        let colour = (2 * threads..=parts)
+            .step_by(2)
+            .filter_map(|p| ColourPlan::new(&st, &self.list_reach, p))
+            .min_by_key(|p| p.cost(threads, work));
+        match colour {
+            Some(c) if c.cost(threads, work) <= plan.cost(threads, work) => Plan::Colour(c),
+            _ => Plan::Linear(plan),
+        }
     }
 
     /// Particles lo..hi of a scatter pass, serially.
@@ -397,10 +442,11 @@ impl<D: Dim> CellList<D> {
                     let g = geometry(kernel, i, j, r_ij, r2);
                     let mut acc_j = P::Acc::default();
                     pass.pair(f, &g, &g.swapped(), &mut acc_i, &mut acc_j);
-                    // SAFETY: run_pair_scatter's partition gives this thread
-                    // the particles within the list's spread b of lo..hi alone
-                    // (b ≥ |j − i|, or in a ring the ring distance of i and j);
-                    // a pass adds to j < i only where it does not write
+                    // SAFETY: run_pair_scatter's plan gives the task running
+                    // lo..hi, within its phase, the write ranges [i, reach_i] of
+                    // its particles alone (crate::plan: seams or two colours; in
+                    // a ring, the particles within the ring distance b of
+                    // lo..hi); a pass adds to j < i only where it does not write
                     // (PairScatter::visits).
                     unsafe { pass.flush(f, j, &acc_j) };
                 },

@@ -188,6 +188,69 @@ impl LinearPlan {
     }
 }
 
+/// The two-colour plan of a parallel scatter pass: parts balanced by work, the
+/// even ones in the first phase and the odd ones in the second, each part whole.
+/// Part p writes in [cut[p], the largest reach in it]; where that stays below
+/// cut[p + 2] for every p (each part longer than the overhang of the one before
+/// it), the parts of one colour never write one particle. No seams: each phase
+/// has half the parts, and with twice as many parts as threads, one per thread.
+#[derive(Clone, Debug)]
+pub(crate) struct ColourPlan {
+    parts: usize,
+    /// Part p holds particles cut[p]..cut[p + 1].
+    cut: [usize; MAX_PARTS + 1],
+}
+
+impl ColourPlan {
+    /// The plan in `parts` parts (2 ≤ parts ≤ [`MAX_PARTS`]) cut at equal work of
+    /// `start`, for the reaches `reach`; `None` where a part's writes would reach
+    /// the next part of its colour.
+    pub(crate) fn new(start: &(impl Prefix + ?Sized), reach: &[u32], parts: usize) -> Option<Self> {
+        let n = reach.len();
+        debug_assert!((2..=MAX_PARTS).contains(&parts) && start.len() == n);
+        let mut plan = ColourPlan {
+            parts,
+            cut: [n; MAX_PARTS + 1],
+        };
+        let total = start.at(n);
+        plan.cut[0] = 0;
+        for p in 1..parts {
+            plan.cut[p] = start.first_at_least(total * p as u64 / parts as u64);
+        }
+        for p in 0..parts {
+            let r = plan.part(p);
+            let top = reach[r.clone()].iter().map(|&x| x as usize).max();
+            if r.is_empty() || top.is_some_and(|t| p + 2 <= parts && t >= plan.cut[p + 2]) {
+                return None;
+            }
+        }
+        Some(plan)
+    }
+
+    /// Number of parts.
+    pub(crate) fn parts(&self) -> usize {
+        self.parts
+    }
+
+    /// The particles of part p.
+    pub(crate) fn part(&self, p: usize) -> Range<usize> {
+        self.cut[p]..self.cut[p + 1]
+    }
+
+    /// An estimate of the time of the plan on `threads` threads (as
+    /// [`LinearPlan::cost`]): the makespans of the even and of the odd parts.
+    pub(crate) fn cost(&self, threads: usize, work: impl Fn(Range<usize>) -> u64) -> u64 {
+        (0..2)
+            .map(|c| {
+                makespan(
+                    threads,
+                    (c..self.parts).step_by(2).map(|p| work(self.part(p))),
+                )
+            })
+            .sum()
+    }
+}
+
 /// The time of `tasks` (at most [`MAX_PARTS`]) taken in order, each by the
 /// least loaded of `threads` threads.
 fn makespan(threads: usize, tasks: impl Iterator<Item = u64>) -> u64 {
@@ -266,6 +329,43 @@ mod tests {
             }
             prop_assert!(runs.iter().all(|&r| r == 1), "every particle runs exactly once");
         }
+    }
+
+    proptest! {
+        #[test]
+        fn the_parts_of_a_colour_never_write_one_particle((start, reach, _spread, parts) in lists()) {
+            let n = reach.len();
+            let Some(plan) = ColourPlan::new(&start[..], &reach, parts) else {
+                // Refused only where a part is empty or overhangs the next of its colour.
+                return Ok(());
+            };
+            let mut runs = vec![0u32; n];
+            for c in 0..2 {
+                let mut owner = vec![None; n];
+                for p in (c..plan.parts()).step_by(2) {
+                    claim(&mut owner, &reach, &[plan.part(p)], p);
+                    plan.part(p).for_each(|i| runs[i] += 1);
+                }
+            }
+            prop_assert!(runs.iter().all(|&r| r == 1), "every particle runs exactly once");
+        }
+    }
+
+    #[test]
+    fn two_colours_need_no_seams_where_parts_outgrow_the_reach() {
+        // 4000 particles of one entry each, reach 100, four parts: two phases of
+        // two 1000-particle parts; the seam plan's second phase is extra.
+        let n = 4000;
+        let start: Vec<u32> = (0..=n as u32).collect();
+        let reach: Vec<u32> = (0..n).map(|i| (i + 100).min(n - 1) as u32).collect();
+        let work = |r: Range<usize>| r.len() as u64;
+        let plan = ColourPlan::new(&start[..], &reach, 4).expect("parts longer than the reach");
+        assert_eq!(plan.cost(2, work), 2000);
+        let fair = LinearPlan::with_seam_work(&start[..], &reach, 100, 4, 100);
+        assert!(plan.cost(2, work) < fair.cost(2, work));
+        // Parts shorter than the reach: refused.
+        let far: Vec<u32> = (0..n).map(|i| (i + 1500).min(n - 1) as u32).collect();
+        assert!(ColourPlan::new(&start[..], &far, 4).is_none());
     }
 
     #[test]

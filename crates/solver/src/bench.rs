@@ -21,6 +21,9 @@ pub struct BenchResult {
     pub neighbour_builds: usize,
     /// Mean Verlet-list entries per particle (neighbours within the support plus skin).
     pub mean_list_entries: f64,
+    /// The plan of the scatter pair pass over the last list
+    /// (`sph_neighbours::ScatterSummary::kind`: serial, seams, two colours, ring).
+    pub scatter_plan: String,
     /// Tasks of the first phase of the scatter pair pass over the last list (1: serial).
     pub scatter_first_phase_tasks: usize,
     /// Tasks of its second phase (the seams between the first phase's parts).
@@ -170,6 +173,7 @@ fn time_steps<D: Dim, K: Kernel>(
         rhs_evaluations: evals,
         neighbour_builds: sim.cells.builds() - b0,
         mean_list_entries: sim.cells.list_len() as f64 / n as f64,
+        scatter_plan: plan.map_or("serial", |p| p.kind).to_string(),
         scatter_first_phase_tasks: plan.map_or(1, |p| p.first_phase_tasks),
         scatter_second_phase_tasks: plan.map_or(0, |p| p.second_phase_tasks),
         scatter_modelled_speedup: plan.map_or(1.0, |p| p.modelled_speedup),
@@ -217,6 +221,7 @@ mod tests {
             rhs_evaluations: 1,
             neighbour_builds: 0,
             mean_list_entries: 0.0,
+            scatter_plan: "serial".into(),
             scatter_first_phase_tasks: 1,
             scatter_second_phase_tasks: 0,
             scatter_modelled_speedup: 1.0,

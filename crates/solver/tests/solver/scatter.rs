@@ -100,8 +100,13 @@ fn worst(a: &[RatePair<D2>], b: &[RatePair<D2>], kind: &[Kind]) -> f64 {
 /// Checks the fused rates of `sim` against the gathered ones in every mode,
 /// serially and on three threads (`parts` expected there).
 fn check(preset: &str, sim: &mut Sim, parts: usize) {
+    check_on(preset, sim, 3, parts);
+}
+
+/// As [`check`], on `threads` threads.
+fn check_on(preset: &str, sim: &mut Sim, threads: usize, parts: usize) {
     for mode in [EvalMode::Combined, EvalMode::Split, EvalMode::StandardOnly] {
-        for (threads, parts) in [(1, 1), (3, parts)] {
+        for (threads, parts) in [(1, 1), (threads, parts)] {
             let (scattered, gathered) = rates_in_pool(sim, threads, parts, mode);
             assert!(
                 gathered.iter().any(|r| r.q.du.length() > 0.0),
@@ -162,5 +167,27 @@ fn each_pair_once_gives_the_gathered_rates() {
         assert_eq!(sim.cells.is_half(), half, "{preset}");
         // One thread: serial; three: in parallel parts.
         check(preset, &mut sim, 2);
+    }
+}
+
+#[test]
+fn each_pair_once_gives_the_gathered_rates_in_both_parallel_plans() {
+    // The dam break at dx = 0.025 on three threads is cut into two colours of
+    // whole parts (its parts outgrow the reaches); at dx = 0.05 on two threads
+    // (1 500 particles: two parts, too few for two colours) into parts and seams.
+    for (dx, threads, kind) in [("0.025", 3, "two colours"), ("0.05", 2, "seams")] {
+        for preset in ["molteni", "delta-sph"] {
+            let set = [("dx".to_string(), dx.to_string())];
+            let mut sim = developed_case("dambreak", &set, preset);
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let summary = pool
+                .install(|| sim.cells.scatter_summary())
+                .expect("a list");
+            assert_eq!(summary.kind, kind, "{preset} at dx {dx}");
+            check_on(preset, &mut sim, threads, 2);
+        }
     }
 }
