@@ -200,6 +200,11 @@ pub struct CellList<D: Dim> {
     /// The swept particles' lists hold only the pairs a scatter pass visits
     /// ([`CellList::build_half_list`]).
     pub(crate) half: bool,
+    /// Largest displacement since the build at the last [`CellList::check_rebuild`].
+    disp_last: f64,
+    /// A check predicted that the list expires before the next one
+    /// ([`CellList::rebuild_ahead`]).
+    ahead: bool,
 }
 
 impl<D: Dim> CellList<D> {
@@ -232,6 +237,8 @@ impl<D: Dim> CellList<D> {
             shifts: [D::V::ZERO; 27],
             list_valid: false,
             half: false,
+            disp_last: 0.0,
+            ahead: false,
         }
     }
 
@@ -255,6 +262,40 @@ impl<D: Dim> CellList<D> {
             .zip(self.x_ref.par_iter())
             .with_min_len(4096)
             .any(|(a, b)| (*a - *b).norm2() > lim)
+    }
+
+    /// [`CellList::needs_rebuild`], which also looks one check ahead: where the
+    /// largest displacement since the build, grown by as much again as since the
+    /// check before, would pass half the skin, [`CellList::rebuild_ahead`] turns
+    /// true until the next build. A caller that checks in the middle of a step
+    /// (after the positions moved) can then rebuild at the start of the next one,
+    /// where it may also reorder, instead of rebuilding in the middle and again at
+    /// the start to reorder. The decision of this check is that of
+    /// `needs_rebuild`.
+    pub fn check_rebuild(&mut self, x: &[D::V]) -> bool {
+        if self.x_ref.len() != x.len() {
+            return true;
+        }
+        let d2 = x
+            .par_iter()
+            .zip(self.x_ref.par_iter())
+            .with_min_len(4096)
+            .map(|(a, b)| (*a - *b).norm2())
+            .reduce(|| 0.0, f64::max);
+        if d2 > 0.25 * self.skin * self.skin {
+            return true;
+        }
+        let d = d2.sqrt();
+        let grown = d + (d - self.disp_last).max(0.0);
+        self.disp_last = d;
+        self.ahead |= grown > 0.5 * self.skin;
+        false
+    }
+
+    /// Whether a [`CellList::check_rebuild`] since the last build predicted that
+    /// the list expires before the next check.
+    pub fn rebuild_ahead(&self) -> bool {
+        self.ahead
     }
 
     /// Bins the particles (counting sort by cell). Positions must already be wrapped.
@@ -288,6 +329,8 @@ impl<D: Dim> CellList<D> {
         }
         self.x_ref.clear();
         self.x_ref.extend_from_slice(x);
+        self.disp_last = 0.0;
+        self.ahead = false;
         self.builds += 1;
         self.list_valid = false;
         self.list_plan = None;

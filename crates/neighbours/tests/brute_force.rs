@@ -332,3 +332,38 @@ proptest! {
         check_half_list::<D3>(pts, [false, false, pz], swept);
     }
 }
+
+proptest! {
+    /// Particles moving at constant velocities: every check decides as
+    /// `needs_rebuild`, and the look-ahead turns on at the check just before the
+    /// one that finds the list expired (the largest displacement grows by the
+    /// same amount between checks), never earlier than two checks before. A step
+    /// moves a particle by at most 0.0042, under half the 0.01 the list allows.
+    #[test]
+    fn the_look_ahead_announces_the_check_before_the_list_expires(
+        speeds in proptest::collection::vec((-1.0f64..1.0, -1.0f64..1.0), 20..60),
+        dt in 1e-4f64..3e-3,
+    ) {
+        let (radius, skin) = (0.1, 0.02);
+        let g = Grid::new(2, [0.0; 3], [1.0, 1.0, 0.0], [false; 3], radius + skin).unwrap();
+        let mut cl = CellList::<D2>::new(g, radius, skin);
+        let n = speeds.len();
+        let x0: Vec<DVec2> = (0..n).map(|k| DVec2::new(0.2 + 0.6 * k as f64 / n as f64, 0.5)).collect();
+        let u: Vec<DVec2> = speeds.iter().map(|&(a, b)| DVec2::new(a, b)).collect();
+        cl.build(&x0);
+        let mut ahead_at = None;
+        for step in 1..10_000usize {
+            let x: Vec<DVec2> = x0.iter().zip(&u).map(|(a, v)| *a + *v * (dt * step as f64)).collect();
+            let expected = cl.needs_rebuild(&x);
+            prop_assert_eq!(cl.check_rebuild(&x), expected, "step {}", step);
+            if expected {
+                let a = ahead_at.expect("announced before the list expired");
+                prop_assert!(step - a <= 2, "announced at {}, expired at {}", a, step);
+                break;
+            }
+            if cl.rebuild_ahead() && ahead_at.is_none() {
+                ahead_at = Some(step);
+            }
+        }
+    }
+}

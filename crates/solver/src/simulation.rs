@@ -303,7 +303,9 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         // A rebuild in the middle of the previous step (multi-stage integrators)
         // resets the list's reference positions but neither wraps nor reorders:
         // do both now.
-        if !self.rebuilt_mid_step && !self.list_check_due() {
+        // A check in the last step may have found the list about to expire: the
+        // rebuild is taken here, with the reorder, not in the next evaluation.
+        if !self.rebuilt_mid_step && !self.cells.rebuild_ahead() && !self.list_check_due() {
             return;
         }
         self.rebuild();
@@ -317,7 +319,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         if self.x_checked {
             return false;
         }
-        let due = self.cells.needs_rebuild(&self.state.x);
+        let due = self.cells.check_rebuild(&self.state.x);
         self.x_checked = !due;
         due
     }
