@@ -254,14 +254,20 @@ impl<D: Dim> CellList<D> {
 
     /// True when some particle moved more than half the skin since the last build.
     pub fn needs_rebuild(&self, x: &[D::V]) -> bool {
-        if self.x_ref.len() != x.len() {
-            return true;
-        }
-        let lim = 0.25 * self.skin * self.skin;
-        x.par_iter()
-            .zip(self.x_ref.par_iter())
-            .with_min_len(4096)
-            .any(|(a, b)| (*a - *b).norm2() > lim)
+        self.max_displacement2(x)
+            .is_none_or(|d2| d2 > 0.25 * self.skin * self.skin)
+    }
+
+    /// The largest squared displacement since the last build (`None` when the
+    /// particle count changed).
+    fn max_displacement2(&self, x: &[D::V]) -> Option<f64> {
+        (self.x_ref.len() == x.len()).then(|| {
+            x.par_iter()
+                .zip(self.x_ref.par_iter())
+                .with_min_len(4096)
+                .map(|(a, b)| (*a - *b).norm2())
+                .reduce(|| 0.0, f64::max)
+        })
     }
 
     /// [`CellList::needs_rebuild`], which also looks one check ahead: where the
@@ -273,15 +279,9 @@ impl<D: Dim> CellList<D> {
     /// the start to reorder. The decision of this check is that of
     /// `needs_rebuild`.
     pub fn check_rebuild(&mut self, x: &[D::V]) -> bool {
-        if self.x_ref.len() != x.len() {
+        let Some(d2) = self.max_displacement2(x) else {
             return true;
-        }
-        let d2 = x
-            .par_iter()
-            .zip(self.x_ref.par_iter())
-            .with_min_len(4096)
-            .map(|(a, b)| (*a - *b).norm2())
-            .reduce(|| 0.0, f64::max);
+        };
         if d2 > 0.25 * self.skin * self.skin {
             return true;
         }

@@ -105,12 +105,7 @@ impl LinearPlan {
             groups: 0,
             group: [(0, 0); MAX_PARTS],
         };
-        let total = start.at(n);
-        plan.cut[0] = 0;
-        for p in 1..parts {
-            let target = ((total + seam) * p as u64 / parts as u64).min(total);
-            plan.cut[p] = start.first_at_least(target);
-        }
+        plan.cut = cuts(start, parts, seam);
         // The write range of the current second-phase task ends at `top`.
         let mut top = None;
         for p in 0..parts - 1 {
@@ -212,11 +207,7 @@ impl ColourPlan {
             parts,
             cut: [n; MAX_PARTS + 1],
         };
-        let total = start.at(n);
-        plan.cut[0] = 0;
-        for p in 1..parts {
-            plan.cut[p] = start.first_at_least(total * p as u64 / parts as u64);
-        }
+        plan.cut = cuts(start, parts, 0);
         for p in 0..parts {
             let r = plan.part(p);
             let top = reach[r.clone()].iter().map(|&x| x as usize).max();
@@ -249,6 +240,21 @@ impl ColourPlan {
             })
             .sum()
     }
+}
+
+/// Cuts of `parts` parts of a list with the running sum of work `start`: cut p at
+/// p (T + seam)/parts of the T in all (at most T), cut 0 at 0 and the cuts from
+/// `parts` on at n.
+fn cuts(start: &(impl Prefix + ?Sized), parts: usize, seam: u64) -> [usize; MAX_PARTS + 1] {
+    let n = start.len();
+    let total = start.at(n);
+    let mut cut = [n; MAX_PARTS + 1];
+    cut[0] = 0;
+    for (p, c) in cut.iter_mut().enumerate().take(parts).skip(1) {
+        let target = ((total + seam) * p as u64 / parts as u64).min(total);
+        *c = start.first_at_least(target);
+    }
+    cut
 }
 
 /// The time of `tasks` (at most [`MAX_PARTS`]) taken in order, each by the
