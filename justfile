@@ -36,10 +36,10 @@ bench-scaling:
     cargo build --release -p sph-cli
     mkdir -p out/bench
     rm -f out/bench/scaling.jsonl
-    ./target/release/sph bench --set dx=0.0155 --warmup 0 --steps 400 --json >> out/bench/scaling.jsonl
-    ./target/release/sph bench --set dx=0.0047 --warmup 0 --steps 60 --json >> out/bench/scaling.jsonl
-    ./target/release/sph bench --set dx=0.00143 --warmup 0 --steps 8 --json >> out/bench/scaling.jsonl
-    ./target/release/sph bench validation/dambreak-3d/scene.ron --set dx=0.013 --warmup 0 --steps 30 --json >> out/bench/scaling.jsonl
+    ./target/release/sph bench --set dx=0.0155 --warmup 0 --steps 400 --rounds 4 --json >> out/bench/scaling.jsonl
+    ./target/release/sph bench --set dx=0.0047 --warmup 0 --steps 60 --rounds 4 --json >> out/bench/scaling.jsonl
+    ./target/release/sph bench --set dx=0.00143 --warmup 0 --steps 8 --rounds 4 --json >> out/bench/scaling.jsonl
+    ./target/release/sph bench validation/dambreak-3d/scene.ron --set dx=0.013 --warmup 0 --steps 30 --rounds 4 --json >> out/bench/scaling.jsonl
 
 # criterion micro-benchmarks: kernel, neighbour search, fused pair pass
 micro-bench:

@@ -28,8 +28,10 @@ pub struct BenchArgs {
     /// rebuild rate are developed (0.2 s: the dam-break surge is under way).
     #[arg(long, default_value_t = 0.2)]
     pub warmup: f64,
-    /// Rounds that alternate the thread counts (1, 2, 1, 2, ...); each count
-    /// reports its median round, and the table lists every round's figure.
+    /// Rounds that alternate the thread counts, every other round in reverse (1, 2,
+    /// then 2, 1, ...: the steps of a developing flow cost more as it goes, and
+    /// each count runs as often first as last); each count reports its median
+    /// round, and the table lists every round's figure.
     #[arg(long, default_value_t = 1)]
     pub rounds: usize,
     /// Print JSON instead of a table.

@@ -130,4 +130,20 @@ fn bench_alternates_rounds_and_reports_each_counts_median() {
         let n = r["particles"].as_f64().unwrap() * r["steps"].as_f64().unwrap();
         approx::assert_relative_eq!(n / seconds, all[1], max_relative = 1e-12);
     }
+    // The rounds ran 1, 2, then 2, 1, then 1, 2: one simulation goes on through
+    // them, so their start times give the order.
+    let mut runs: Vec<(f64, u64)> = rows
+        .iter()
+        .flat_map(|row| {
+            let t = row["threads"].as_u64().unwrap();
+            row["result"]["round_start_times"]
+                .as_array()
+                .expect("every round's start")
+                .iter()
+                .map(move |s| (s.as_f64().unwrap(), t))
+        })
+        .collect();
+    runs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let order: Vec<u64> = runs.iter().map(|r| r.1).collect();
+    assert_eq!(order, [1, 2, 2, 1, 1, 2]);
 }

@@ -75,6 +75,8 @@ pub struct BenchResult {
     pub rounds: usize,
     /// Particle-steps per second of every round, in the order they ran.
     pub round_particle_steps_per_second: Vec<f64>,
+    /// Simulated time at the start of every round, in the order they ran.
+    pub round_start_times: Vec<f64>,
 }
 
 /// The benchmark of [`crate::bench_scene_rounds`] for dimension `D` and kernel `K`.
@@ -108,9 +110,13 @@ pub(crate) fn bench_with<D: Dim, K: Kernel>(
         })
         .collect::<Result<Vec<_>, _>>()?;
     let mut all: Vec<Vec<BenchResult>> = vec![Vec::new(); threads.len()];
-    for _ in 0..rounds.max(1) {
-        for ((&t, pool), rows) in threads.iter().zip(&pools).zip(all.iter_mut()) {
-            rows.push(time_steps(&mut sim, &mut step, pool, t, steps, base));
+    for round in 0..rounds.max(1) {
+        // Every other round runs the counts in reverse (1, 2, then 2, 1, ...):
+        // the steps of a flow that develops cost more as it goes, and a fixed
+        // order would give them to the last count every round.
+        for k in round_order(threads.len(), round) {
+            let row = time_steps(&mut sim, &mut step, &pools[k], threads[k], steps, base);
+            all[k].push(row);
         }
     }
     Ok(threads
@@ -192,20 +198,37 @@ fn time_steps<D: Dim, K: Kernel>(
         steal_fraction,
         rounds: 1,
         round_particle_steps_per_second: vec![particle_steps_per_second],
+        round_start_times: vec![sim_t0],
         simulated_time: sim.time(),
         simulated_span: sim.time() - sim_t0,
     }
+}
+
+/// The order of the thread counts in round `round`: as given in even rounds,
+/// reversed in odd ones, so that over two rounds each count runs as often first
+/// as last.
+fn round_order(counts: usize, round: usize) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..counts).collect();
+    if round % 2 == 1 {
+        order.reverse();
+    }
+    order
 }
 
 /// The round of median particle-steps/s (the lower of the two middle ones for an
 /// even count), with every round's figure beside it.
 fn median_round(mut rows: Vec<BenchResult>) -> BenchResult {
     let figures: Vec<f64> = rows.iter().map(|r| r.particle_steps_per_second).collect();
+    let starts: Vec<f64> = rows
+        .iter()
+        .map(|r| r.simulated_time - r.simulated_span)
+        .collect();
     let mut order: Vec<usize> = (0..rows.len()).collect();
     order.sort_by(|&a, &b| figures[a].total_cmp(&figures[b]));
     let mut r = rows.swap_remove(order[(order.len() - 1) / 2]);
     r.rounds = figures.len();
     r.round_particle_steps_per_second = figures;
+    r.round_start_times = starts;
     r
 }
 
@@ -242,6 +265,7 @@ mod tests {
             steal_fraction: None,
             rounds: 1,
             round_particle_steps_per_second: vec![x],
+            round_start_times: vec![0.0],
         }
     }
 
@@ -261,5 +285,16 @@ mod tests {
             2.0
         );
         assert_eq!(median_round(vec![row(7.0)]).rounds, 1);
+    }
+
+    #[test]
+    fn every_other_round_reverses_the_counts() {
+        let runs: Vec<usize> = (0..4).flat_map(|r| round_order(3, r)).collect();
+        assert_eq!(runs, [0, 1, 2, 2, 1, 0, 0, 1, 2, 2, 1, 0]);
+        // Over two rounds every count's mean position is the same.
+        for k in 0..3 {
+            let at: usize = (0..6).filter(|&i| runs[i] == k).sum();
+            assert_eq!(at, 5, "count {k}");
+        }
     }
 }

@@ -353,10 +353,12 @@ pub fn bench_scene(
     bench_scene_rounds(scene, scheme, warmup, steps, threads, 1)
 }
 
-/// [`bench_scene`] in `rounds` rounds that alternate the thread counts (1, 2, 1,
-/// 2, ... for `threads = [1, 2]`), so that every count sees the machine over the
-/// same span; each count's result is its median round
-/// ([`BenchResult::round_particle_steps_per_second`] lists them all).
+/// [`bench_scene`] in `rounds` rounds that alternate the thread counts, every
+/// other round in reverse (1, 2, then 2, 1, 1, 2, ... for `threads = [1, 2]`), so
+/// that every count sees the machine over the same span and, as often first as
+/// last, the same stage of a developing flow; each count's result is its median
+/// round ([`BenchResult::round_particle_steps_per_second`] and
+/// [`BenchResult::round_start_times`] list them all).
 pub fn bench_scene_rounds(
     scene: &Scene,
     scheme: &SchemeSpec,
