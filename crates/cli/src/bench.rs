@@ -278,7 +278,19 @@ fn print_one(scene: &str, scheme: &str, rows: &Rows, steps: usize, warmup: f64) 
         let eff =
             rn.particle_steps_per_second / r1.particle_steps_per_second / (*tn as f64 / *t1 as f64);
         let of = if r1.rounds > 1 {
-            format!(" (medians of {} alternating rounds)", r1.rounds)
+            // Each round's own ratio: its timings ran next to each other, so a
+            // drift of the machine's speed between rounds cancels in it.
+            let per_round: Vec<f64> = r1
+                .round_particle_steps_per_second
+                .iter()
+                .zip(&rn.round_particle_steps_per_second)
+                .map(|(a, b)| b / a / (*tn as f64 / *t1 as f64))
+                .collect();
+            format!(
+                " (medians of {} alternating rounds); the median round's own ratio: {:.0} %",
+                r1.rounds,
+                100.0 * median(per_round)
+            )
         } else {
             String::new()
         };
@@ -296,4 +308,10 @@ fn print_one(scene: &str, scheme: &str, rows: &Rows, steps: usize, warmup: f64) 
             }
         }
     }
+}
+
+/// The median of `v` (the lower middle one for an even count; 0 when empty).
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v.get(v.len().saturating_sub(1) / 2).copied().unwrap_or(0.0)
 }

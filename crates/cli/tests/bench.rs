@@ -1,4 +1,4 @@
-//! `sph bench --json`: stage times and the measured memory per particle.
+//! `sph bench`: stage times, the measured memory per particle, the rounds and the efficiencies.
 
 use std::path::Path;
 use std::process::Command;
@@ -13,6 +13,13 @@ fn bench_on(scheme: &str, threads: &str) -> serde_json::Value {
 
 /// Every row of `sph bench --json` (one per thread count).
 fn bench_rows(scheme: &str, threads: &str, rounds: &str) -> Vec<serde_json::Value> {
+    let out = bench_output(scheme, threads, rounds, &["--json"]);
+    serde_json::from_slice(&out).expect("JSON")
+}
+
+/// The standard output of `sph bench` on the dam break at dx = 0.02 (7 000
+/// particles, 20 steps after 0.01 s), with `extra` arguments.
+fn bench_output(scheme: &str, threads: &str, rounds: &str, extra: &[&str]) -> Vec<u8> {
     let out = Command::new(env!("CARGO_BIN_EXE_sph"))
         .current_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."))
         .args([
@@ -29,8 +36,8 @@ fn bench_rows(scheme: &str, threads: &str, rounds: &str) -> Vec<serde_json::Valu
             "0.01",
             "--rounds",
             rounds,
-            "--json",
         ])
+        .args(extra)
         .output()
         .expect("sph bench runs");
     assert!(
@@ -38,7 +45,7 @@ fn bench_rows(scheme: &str, threads: &str, rounds: &str) -> Vec<serde_json::Valu
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    serde_json::from_slice(&out.stdout).expect("JSON")
+    out.stdout
 }
 
 #[test]
@@ -146,4 +153,34 @@ fn bench_alternates_rounds_and_reports_each_counts_median() {
     runs.sort_by(|a, b| a.0.total_cmp(&b.0));
     let order: Vec<u64> = runs.iter().map(|r| r.1).collect();
     assert_eq!(order, [1, 2, 2, 1, 1, 2]);
+}
+
+#[test]
+fn bench_gives_the_efficiency_of_the_medians_and_of_each_round() {
+    let text = String::from_utf8(bench_output("plain-wcsph", "1,2", "3", &[])).unwrap();
+    let rounds = |t: u32| -> Vec<f64> {
+        let head = format!("{t} thread(s), M particle-steps/s of the 3 rounds in order");
+        let line = text.lines().find(|l| l.starts_with(&head)).expect(&head);
+        let (_, figures) = line.rsplit_once(": ").unwrap();
+        figures.split(", ").map(|x| x.parse().unwrap()).collect()
+    };
+    let (one, two) = (rounds(1), rounds(2));
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("parallel efficiency 1 → 2 threads"))
+        .expect("the efficiency line");
+    let percent = |after: &str| -> f64 {
+        let rest = &line[line.find(after).expect(after) + after.len()..];
+        rest.split(" %").next().unwrap().trim().parse().unwrap()
+    };
+    let lower_middle = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[1]
+    };
+    // From the printed figures (three decimals, percentages rounded).
+    let of_medians = 100.0 * lower_middle(two.clone()) / lower_middle(one.clone()) / 2.0;
+    let per_round = one.iter().zip(&two).map(|(a, b)| b / a / 2.0).collect();
+    let of_rounds = 100.0 * lower_middle(per_round);
+    approx::assert_abs_diff_eq!(percent("threads: "), of_medians, epsilon = 1.0);
+    approx::assert_abs_diff_eq!(percent("own ratio: "), of_rounds, epsilon = 1.0);
 }
