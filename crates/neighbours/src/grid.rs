@@ -357,16 +357,17 @@ impl<D: Dim> CellList<D> {
         self.x_ref.extend_from_slice(x_new);
     }
 
-    /// Calls `f(j, r)` for every particle j with |r| < radius, r = p − x_j (periodic
-    /// image applied), around the point `p` lying in cell `cell`; `skip` is excluded.
+    /// Calls `f(j, r)` for every particle j with `pre(j)` and |r| < radius, r = p −
+    /// x_j (periodic image applied), around the point `p` lying in cell `cell`.
+    /// `pre` is asked first, so that a rejected j costs no separation.
     #[inline(always)]
-    pub(crate) fn visit<F: FnMut(usize, D::V, f64, u8)>(
+    pub(crate) fn visit<P: Fn(usize) -> bool, F: FnMut(usize, D::V, f64, u8)>(
         &self,
         x: &[D::V],
         p: D::V,
         cell: [usize; 3],
-        skip: usize,
         reach: f64,
+        pre: P,
         mut f: F,
     ) {
         let g = &self.grid;
@@ -423,7 +424,7 @@ impl<D: Dim> CellList<D> {
                     }
                     for k in lo..hi {
                         let j = self.order[k] as usize;
-                        if j == skip {
+                        if !pre(j) {
                             continue;
                         }
                         let mut r = p - x[j];
@@ -443,7 +444,7 @@ impl<D: Dim> CellList<D> {
     /// Calls `f(j, p − x_j, |p − x_j|²)` for every particle within the radius of point `p`.
     pub fn for_each_near<F: FnMut(usize, D::V, f64)>(&self, x: &[D::V], p: D::V, mut f: F) {
         let c = self.grid.coords(p, D::N);
-        self.visit(x, p, c, usize::MAX, self.radius, |j, r, r2, _| f(j, r, r2));
+        self.visit(x, p, c, self.radius, |_| true, |j, r, r2, _| f(j, r, r2));
     }
 
     #[inline(always)]

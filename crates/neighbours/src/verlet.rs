@@ -63,7 +63,8 @@ impl<D: Dim> CellList<D> {
         } else {
             let c = self.cell_coords(i);
             let mut f = f;
-            self.visit(x, x[i], c, i, self.radius, |j, r, r2, _| f(j, r, r2));
+            let other = |j| j != i;
+            self.visit(x, x[i], c, self.radius, other, |j, r, r2, _| f(j, r, r2));
         }
     }
 
@@ -413,10 +414,8 @@ fn fill<D: Dim, E: Entry, F: Fn(usize, usize) -> bool + Sync>(
         let base = cl.list_start[lo] as usize;
         for i in lo..hi {
             let mut k = cl.list_start[i] as usize - base;
-            cl.visit(x, x[i], cl.cell_coords(i), i, reach, |j, _, _, code| {
-                if !keep(i, j) {
-                    return;
-                }
+            let kept = |j| j != i && keep(i, j);
+            cl.visit(x, x[i], cl.cell_coords(i), reach, kept, |j, _, _, code| {
                 list[k] = E::encode(i, j);
                 if !shift.is_empty() {
                     shift[k] = code;
@@ -547,24 +546,23 @@ fn fill_parts<D: Dim, E: Entry, F: Fn(usize, usize) -> bool + Sync>(
         let (cap, mut k, mut far, mut ring) = (p.cap, 0usize, 0usize, 0usize);
         for i in p.first..p.end {
             let (mut c, mut top) = (0u32, i);
-            cl.visit(x, x[i], cl.cell_coords(i), i, reach, |j, _, _, code| {
-                // Every neighbour is written; the count advances only past a
-                // kept one (no branch on `keep`, whose outcome follows the cell
-                // order and the particle kinds), so the next entry overwrites a
-                // neighbour that is not kept.
+            // `keep` is asked before the separation: its outcome follows the
+            // cell order and the particle kinds, so the branch is predicted, and
+            // a neighbour that is not kept costs no distance.
+            let kept = |j| j != i && keep(i, j);
+            cl.visit(x, x[i], cl.cell_coords(i), reach, kept, |j, _, _, code| {
                 if k < cap {
                     list[k] = E::encode(i, j);
                     if !shift.is_empty() {
                         shift[k] = code;
                     }
                 }
-                let kept = keep(i, j) as usize;
-                k += kept;
-                c += kept as u32;
-                let d = j.abs_diff(i) * kept;
+                k += 1;
+                c += 1;
+                let d = j.abs_diff(i);
                 far = far.max(d);
                 ring = ring.max(d.min(n - d));
-                top = top.max(j * kept);
+                top = top.max(j);
             });
             out.count[i - p.first] = c;
             out.hi[i - p.first] = top as u32;
