@@ -287,9 +287,9 @@ fn print_one(scene: &str, scheme: &str, rows: &Rows, steps: usize, warmup: f64) 
                 .map(|(a, b)| b / a / (*tn as f64 / *t1 as f64))
                 .collect();
             format!(
-                " (medians of {} alternating rounds); the median round's own ratio: {:.0} %",
+                " (medians of {} alternating rounds); the median of the rounds' own ratios: {:.0} %",
                 r1.rounds,
-                100.0 * median(per_round)
+                100.0 * sph_solver::metrics::median(per_round)
             )
         } else {
             String::new()
@@ -308,10 +308,4 @@ fn print_one(scene: &str, scheme: &str, rows: &Rows, steps: usize, warmup: f64) 
             }
         }
     }
-}
-
-/// The median of `v` (the lower middle one for an even count; 0 when empty).
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v.get(v.len().saturating_sub(1) / 2).copied().unwrap_or(0.0)
 }

@@ -182,5 +182,5 @@ fn bench_gives_the_efficiency_of_the_medians_and_of_each_round() {
     let per_round = one.iter().zip(&two).map(|(a, b)| b / a / 2.0).collect();
     let of_rounds = 100.0 * lower_middle(per_round);
     approx::assert_abs_diff_eq!(percent("threads: "), of_medians, epsilon = 1.0);
-    approx::assert_abs_diff_eq!(percent("own ratio: "), of_rounds, epsilon = 1.0);
+    approx::assert_abs_diff_eq!(percent("own ratios: "), of_rounds, epsilon = 1.0);
 }

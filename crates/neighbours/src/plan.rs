@@ -361,17 +361,22 @@ mod tests {
     fn two_colours_need_no_seams_where_parts_outgrow_the_reach() {
         // 4000 particles of one entry each, reach 100, four parts: two phases of
         // two 1000-particle parts; the seam plan's second phase is extra.
-        let n = 4000;
-        let start: Vec<u32> = (0..=n as u32).collect();
-        let reach: Vec<u32> = (0..n).map(|i| (i + 100).min(n - 1) as u32).collect();
+        let (start, reach) = one_entry_each(4000, 100);
         let work = |r: Range<usize>| r.len() as u64;
         let plan = ColourPlan::new(&start[..], &reach, 4).expect("parts longer than the reach");
         assert_eq!(plan.cost(2, work), 2000);
         let fair = LinearPlan::with_seam_work(&start[..], &reach, 100, 4, 100);
         assert!(plan.cost(2, work) < fair.cost(2, work));
         // Parts shorter than the reach: refused.
-        let far: Vec<u32> = (0..n).map(|i| (i + 1500).min(n - 1) as u32).collect();
+        let (_, far) = one_entry_each(4000, 1500);
         assert!(ColourPlan::new(&start[..], &far, 4).is_none());
+    }
+
+    /// A list of n particles of one entry each, each reaching `reach` particles on.
+    fn one_entry_each(n: usize, reach: usize) -> (Vec<u32>, Vec<u32>) {
+        let start = (0..=n as u32).collect();
+        let reaches = (0..n).map(|i| (i + reach).min(n - 1) as u32).collect();
+        (start, reaches)
     }
 
     #[test]
@@ -390,9 +395,7 @@ mod tests {
         // 4000 particles of one entry each, reach 100: with cuts at equal entries
         // the last part has no seam and the longest first phase; cuts that allow
         // for the seams give every first phase 925 particles.
-        let n = 4000;
-        let start: Vec<u32> = (0..=n as u32).collect();
-        let reach: Vec<u32> = (0..n).map(|i| (i + 100).min(n - 1) as u32).collect();
+        let (start, reach) = one_entry_each(4000, 100);
         let work = |r: Range<usize>| r.len() as u64;
         let even = LinearPlan::new(&start[..], &reach, 100, 4);
         assert_eq!(even.mean_seam(work), 100);

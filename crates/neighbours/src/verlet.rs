@@ -545,7 +545,7 @@ fn fill_parts<D: Dim, E: Entry, F: Fn(usize, usize) -> bool + Sync>(
         let n = x.len();
         let (cap, mut k, mut far, mut ring) = (p.cap, 0usize, 0usize, 0usize);
         for i in p.first..p.end {
-            let (mut c, mut top) = (0u32, i);
+            let (k0, mut top) = (k, i);
             // `keep` is asked before the separation: its outcome follows the
             // cell order and the particle kinds, so the branch is predicted, and
             // a neighbour that is not kept costs no distance.
@@ -558,13 +558,12 @@ fn fill_parts<D: Dim, E: Entry, F: Fn(usize, usize) -> bool + Sync>(
                     }
                 }
                 k += 1;
-                c += 1;
                 let d = j.abs_diff(i);
                 far = far.max(d);
                 ring = ring.max(d.min(n - d));
                 top = top.max(j);
             });
-            out.count[i - p.first] = c;
+            out.count[i - p.first] = (k - k0) as u32;
             out.hi[i - p.first] = top as u32;
         }
         p.used = k;

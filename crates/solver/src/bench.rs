@@ -221,7 +221,7 @@ fn median_round(mut rows: Vec<BenchResult>) -> BenchResult {
     let figures: Vec<f64> = rows.iter().map(|r| r.particle_steps_per_second).collect();
     let starts: Vec<f64> = rows
         .iter()
-        .map(|r| r.simulated_time - r.simulated_span)
+        .flat_map(|r| r.round_start_times.clone())
         .collect();
     let mut order: Vec<usize> = (0..rows.len()).collect();
     order.sort_by(|&a, &b| figures[a].total_cmp(&figures[b]));
