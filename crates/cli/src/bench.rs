@@ -254,8 +254,11 @@ fn print_one(scene: &str, scheme: &str, rows: &Rows, steps: usize, warmup: f64) 
         );
     }
     for (t, r) in rows.iter().filter(|(t, _)| *t > 1) {
+        let waited = r.scatter_wait_fraction.map_or(String::new(), |w| {
+            format!("; threads waited {:.1} % of its phases", 100.0 * w)
+        });
         println!(
-            "pair pass on {t} threads ({}): {} tasks, then {}; estimated speedup {:.2} (swept list entries as work)",
+            "pair pass on {t} threads ({}): {} tasks, then {}; estimated speedup {:.2} (swept list entries as work){waited}",
             r.scatter_plan, r.scatter_first_phase_tasks, r.scatter_second_phase_tasks, r.scatter_modelled_speedup
         );
     }

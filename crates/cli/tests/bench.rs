@@ -114,6 +114,11 @@ fn bench_reports_the_plan_of_the_parallel_pair_pass() {
     );
     let s = two["scatter_modelled_speedup"].as_f64().unwrap();
     assert!(s > 1.5 && s <= 2.0, "{two}");
+    // The measured wait in its phases: none on one thread (no parallel
+    // phase), a share of the threads' time on two.
+    assert!(one["scatter_wait_fraction"].is_null(), "{one}");
+    let w = two["scatter_wait_fraction"].as_f64().expect("two threads");
+    assert!((0.0..1.0).contains(&w), "{two}");
 }
 
 #[test]

@@ -200,6 +200,8 @@ pub struct CellList<D: Dim> {
     /// The swept particles' lists hold only the pairs a scatter pass visits
     /// ([`CellList::build_half_list`]).
     pub(crate) half: bool,
+    /// Time of the parallel scatter phases ([`CellList::scatter_times`]).
+    pub(crate) scatter_clock: crate::pass::ScatterClock,
     /// Largest displacement since the build at the last [`CellList::check_rebuild`].
     disp_last: f64,
     /// A check predicted that the list expires before the next one
@@ -237,6 +239,7 @@ impl<D: Dim> CellList<D> {
             shifts: [D::V::ZERO; 27],
             list_valid: false,
             half: false,
+            scatter_clock: Default::default(),
             disp_last: 0.0,
             ahead: false,
         }

@@ -17,4 +17,4 @@ mod plan;
 mod verlet;
 
 pub use grid::{BuildError, CellList, Grid};
-pub use pass::ScatterSummary;
+pub use pass::{ScatterSummary, ScatterTimes};

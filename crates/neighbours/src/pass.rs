@@ -7,6 +7,8 @@ use sph_core::{Dim, Fields, PairGeom, PairPass, PairScatter};
 use sph_kernels::Kernel;
 use std::borrow::Cow;
 use std::ops::Range;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::{Duration, Instant};
 
 /// Particles per rayon work item in a pair pass.
 const MIN_LEN: usize = 128;
@@ -91,6 +93,55 @@ pub struct ScatterSummary {
     /// task taken as the list entries of its swept particles and each task run
     /// by the first idle thread.
     pub modelled_speedup: f64,
+}
+
+/// Time of the parallel phases of the scatter passes ([`CellList::scatter_times`]).
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
+pub struct ScatterTimes {
+    /// The tasks' running time, summed over tasks.
+    pub busy: Duration,
+    /// Each phase's wall time times the pool's threads, summed over phases.
+    pub span: Duration,
+}
+
+impl ScatterTimes {
+    /// The share of the threads' time in the parallel phases since `before`
+    /// that no task ran on them (`None` without a parallel phase since).
+    pub fn waiting_since(&self, before: ScatterTimes) -> Option<f64> {
+        let span = self.span.saturating_sub(before.span).as_secs_f64();
+        let busy = self.busy.saturating_sub(before.busy).as_secs_f64();
+        (span > 0.0).then(|| (1.0 - busy / span).clamp(0.0, 1.0))
+    }
+}
+
+/// A running total of nanoseconds that parallel tasks add to.
+#[derive(Debug, Default)]
+pub(crate) struct Nanos(AtomicU64);
+
+impl Nanos {
+    fn add(&self, d: Duration) {
+        self.0.fetch_add(d.as_nanos() as u64, Ordering::Relaxed);
+    }
+    fn get(&self) -> Duration {
+        Duration::from_nanos(self.0.load(Ordering::Relaxed))
+    }
+}
+
+/// The running totals behind [`ScatterTimes`].
+#[derive(Debug, Default)]
+pub(crate) struct ScatterClock {
+    busy: Nanos,
+    span: Nanos,
+}
+
+/// A copy of a list counts on from the totals of the original.
+impl Clone for ScatterClock {
+    fn clone(&self) -> Self {
+        let c = ScatterClock::default();
+        c.busy.add(self.busy.get());
+        c.span.add(self.span.get());
+        c
+    }
 }
 
 impl<D: Dim> CellList<D> {
@@ -247,11 +298,11 @@ impl<D: Dim> CellList<D> {
         match &*self.current_plan(n) {
             Plan::Serial => self.scatter_range(kernel, f, pass, 0, n),
             Plan::Linear(plan) => {
-                (0..plan.parts()).into_par_iter().for_each(|p| {
+                self.phase(plan.parts(), |p| {
                     let r = plan.first(p);
                     self.scatter_range(kernel, f, pass, r.start, r.end);
                 });
-                (0..plan.groups()).into_par_iter().for_each(|g| {
+                self.phase(plan.groups(), |g| {
                     for r in plan.seams(g) {
                         self.scatter_range(kernel, f, pass, r.start, r.end);
                     }
@@ -259,12 +310,10 @@ impl<D: Dim> CellList<D> {
             }
             Plan::Colour(plan) => {
                 for c in 0..2 {
-                    (0..(plan.parts() - c).div_ceil(2))
-                        .into_par_iter()
-                        .for_each(|k| {
-                            let r = plan.part(2 * k + c);
-                            self.scatter_range(kernel, f, pass, r.start, r.end);
-                        });
+                    self.phase((plan.parts() - c).div_ceil(2), |k| {
+                        let r = plan.part(2 * k + c);
+                        self.scatter_range(kernel, f, pass, r.start, r.end);
+                    });
                 }
             }
             &Plan::Ring(parts) => {
@@ -283,10 +332,10 @@ impl<D: Dim> CellList<D> {
                         *c = n * p / parts;
                     }
                 }
-                (0..parts).into_par_iter().for_each(|p| {
+                self.phase(parts, |p| {
                     self.scatter_range(kernel, f, pass, cut[p] + b, cut[p + 1] - b);
                 });
-                (0..parts).into_par_iter().for_each(|p| {
+                self.phase(parts, |p| {
                     if p == 0 {
                         self.scatter_range(kernel, f, pass, n - b, n);
                         self.scatter_range(kernel, f, pass, 0, b);
@@ -295,6 +344,32 @@ impl<D: Dim> CellList<D> {
                     }
                 });
             }
+        }
+    }
+
+    /// One phase of a parallel scatter pass: `task(k)` for k < `tasks`, in
+    /// parallel, the tasks' own time and the phase's time on all the pool's
+    /// threads added to [`CellList::scatter_times`].
+    fn phase(&self, tasks: usize, task: impl Fn(usize) + Sync) {
+        let t0 = Instant::now();
+        (0..tasks).into_par_iter().for_each(|k| {
+            let t = Instant::now();
+            task(k);
+            self.scatter_clock.busy.add(t.elapsed());
+        });
+        let threads = rayon::current_num_threads() as u32;
+        self.scatter_clock.span.add(t0.elapsed() * threads);
+    }
+
+    /// The time of the parallel scatter passes so far, summed over threads:
+    /// how long their tasks ran, and the threads' time through their phases.
+    /// The difference is the time the threads waited in those phases, for
+    /// work (too few tasks, a slower task, a worker woken late or held up by
+    /// the host) or for the pool to start them.
+    pub fn scatter_times(&self) -> ScatterTimes {
+        ScatterTimes {
+            busy: self.scatter_clock.busy.get(),
+            span: self.scatter_clock.span.get(),
         }
     }
 
@@ -477,6 +552,7 @@ fn geometry<D: Dim, K: Kernel>(kernel: &K, i: usize, j: usize, r_ij: D::V, r2: f
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Grid;
     use proptest::prelude::*;
 
     proptest! {
@@ -501,5 +577,38 @@ mod tests {
                 }
             }
         }
+    }
+
+    fn empty_list() -> CellList<sph_core::D2> {
+        let grid = Grid::new(2, [0.0; 3], [1.0, 1.0, 0.0], [false; 3], 0.1).unwrap();
+        CellList::new(grid, 0.1, 0.0)
+    }
+
+    #[test]
+    fn a_phase_of_one_task_leaves_the_second_thread_waiting() {
+        // Tasks that sleep need no CPU, so a loaded machine does not change the
+        // shares: one 30-ms task on two threads keeps one thread waiting through
+        // the phase (half the threads' time), two keep both busy.
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        let list = empty_list();
+        let nap = || std::thread::sleep(Duration::from_millis(30));
+        let t0 = list.scatter_times();
+        pool.install(|| list.phase(1, |_| nap()));
+        let t1 = list.scatter_times();
+        let one = t1.waiting_since(t0).unwrap();
+        assert!(one > 0.45 && one < 0.7, "one task: {one}");
+        assert!(t1.busy - t0.busy >= Duration::from_millis(30));
+        pool.install(|| list.phase(2, |_| nap()));
+        let two = list.scatter_times().waiting_since(t1).unwrap();
+        assert!(two < 0.2, "two tasks: {two}");
+        // The copy of a list counts on from its totals; nothing ran since.
+        assert_eq!(list.clone().scatter_times(), list.scatter_times());
+        assert_eq!(
+            list.scatter_times().waiting_since(list.scatter_times()),
+            None
+        );
     }
 }

@@ -31,6 +31,11 @@ pub struct BenchResult {
     /// The speedup its plan is estimated to give over one thread, list entries
     /// taken as the work (`sph_neighbours::ScatterSummary`).
     pub scatter_modelled_speedup: f64,
+    /// The share of the threads' time in the parallel phases of the scatter
+    /// pair pass that no task ran on them (`sph_neighbours::ScatterTimes`):
+    /// waiting for a slower task or for a worker to wake, the loss the plan's
+    /// estimated speedup does not see (`None` on one thread).
+    pub scatter_wait_fraction: Option<f64>,
     /// Simulated time at the end of the timed steps.
     pub simulated_time: f64,
     /// Simulated time advanced during the timed steps.
@@ -147,6 +152,7 @@ fn time_steps<D: Dim, K: Kernel>(
     let b0 = sim.cells.builds();
     let sim_t0 = sim.time();
     let stolen0 = steal::stolen_seconds();
+    let scatter0 = sim.cells.scatter_times();
     let t0 = std::time::Instant::now();
     pool.install(|| {
         for _ in 0..steps {
@@ -183,6 +189,7 @@ fn time_steps<D: Dim, K: Kernel>(
         scatter_first_phase_tasks: plan.map_or(1, |p| p.first_phase_tasks),
         scatter_second_phase_tasks: plan.map_or(0, |p| p.second_phase_tasks),
         scatter_modelled_speedup: plan.map_or(1.0, |p| p.modelled_speedup),
+        scatter_wait_fraction: sim.cells.scatter_times().waiting_since(scatter0),
         seconds,
         particle_steps_per_second,
         rhs_evaluations_per_second: evals as f64 / seconds,
@@ -248,6 +255,7 @@ mod tests {
             scatter_first_phase_tasks: 1,
             scatter_second_phase_tasks: 0,
             scatter_modelled_speedup: 1.0,
+            scatter_wait_fraction: None,
             simulated_time: 0.0,
             simulated_span: 0.0,
             seconds: 1.0 / x,
