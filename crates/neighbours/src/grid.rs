@@ -201,7 +201,7 @@ pub struct CellList<D: Dim> {
     /// ([`CellList::build_half_list`]).
     pub(crate) half: bool,
     /// Time of the parallel scatter phases ([`CellList::scatter_times`]).
-    pub(crate) scatter_clock: crate::pass::ScatterClock,
+    pub(crate) scatter_clock: crate::clock::ScatterClock,
     /// Largest displacement since the build at the last [`CellList::check_rebuild`].
     disp_last: f64,
     /// A check predicted that the list expires before the next one

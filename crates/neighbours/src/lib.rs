@@ -11,10 +11,12 @@
 //! parallel over particles (each particle gathers from its neighbours and
 //! writes only its own output, so there are no data races).
 
+mod clock;
 mod grid;
 mod pass;
 mod plan;
 mod verlet;
 
+pub use clock::ScatterTimes;
 pub use grid::{BuildError, CellList, Grid};
-pub use pass::{ScatterSummary, ScatterTimes};
+pub use pass::ScatterSummary;

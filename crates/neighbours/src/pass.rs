@@ -1,5 +1,6 @@
 //! The pair loop: executes a [`PairPass`] over all particles in parallel.
 
+use crate::clock::ScatterTimes;
 use crate::plan::{ColourPlan, LinearPlan, Prefix, MAX_PARTS, MIN_PART};
 use crate::CellList;
 use rayon::prelude::*;
@@ -7,8 +8,7 @@ use sph_core::{Dim, Fields, PairGeom, PairPass, PairScatter};
 use sph_kernels::Kernel;
 use std::borrow::Cow;
 use std::ops::Range;
-use std::sync::atomic::{AtomicU64, Ordering};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 /// Particles per rayon work item in a pair pass.
 const MIN_LEN: usize = 128;
@@ -93,55 +93,6 @@ pub struct ScatterSummary {
     /// task taken as the list entries of its swept particles and each task run
     /// by the first idle thread.
     pub modelled_speedup: f64,
-}
-
-/// Time of the parallel phases of the scatter passes ([`CellList::scatter_times`]).
-#[derive(Copy, Clone, Debug, Default, PartialEq)]
-pub struct ScatterTimes {
-    /// The tasks' running time, summed over tasks.
-    pub busy: Duration,
-    /// Each phase's wall time times the pool's threads, summed over phases.
-    pub span: Duration,
-}
-
-impl ScatterTimes {
-    /// The share of the threads' time in the parallel phases since `before`
-    /// that no task ran on them (`None` without a parallel phase since).
-    pub fn waiting_since(&self, before: ScatterTimes) -> Option<f64> {
-        let span = self.span.saturating_sub(before.span).as_secs_f64();
-        let busy = self.busy.saturating_sub(before.busy).as_secs_f64();
-        (span > 0.0).then(|| (1.0 - busy / span).clamp(0.0, 1.0))
-    }
-}
-
-/// A running total of nanoseconds that parallel tasks add to.
-#[derive(Debug, Default)]
-pub(crate) struct Nanos(AtomicU64);
-
-impl Nanos {
-    fn add(&self, d: Duration) {
-        self.0.fetch_add(d.as_nanos() as u64, Ordering::Relaxed);
-    }
-    fn get(&self) -> Duration {
-        Duration::from_nanos(self.0.load(Ordering::Relaxed))
-    }
-}
-
-/// The running totals behind [`ScatterTimes`].
-#[derive(Debug, Default)]
-pub(crate) struct ScatterClock {
-    busy: Nanos,
-    span: Nanos,
-}
-
-/// A copy of a list counts on from the totals of the original.
-impl Clone for ScatterClock {
-    fn clone(&self) -> Self {
-        let c = ScatterClock::default();
-        c.busy.add(self.busy.get());
-        c.span.add(self.span.get());
-        c
-    }
 }
 
 impl<D: Dim> CellList<D> {
@@ -351,6 +302,9 @@ impl<D: Dim> CellList<D> {
     /// parallel, the tasks' own time and the phase's time on all the pool's
     /// threads added to [`CellList::scatter_times`].
     fn phase(&self, tasks: usize, task: impl Fn(usize) + Sync) {
+        if tasks == 0 {
+            return;
+        }
         let t0 = Instant::now();
         (0..tasks).into_par_iter().for_each(|k| {
             let t = Instant::now();
@@ -554,6 +508,7 @@ mod tests {
     use super::*;
     use crate::Grid;
     use proptest::prelude::*;
+    use std::time::Duration;
 
     proptest! {
         #[test]
