@@ -5,6 +5,7 @@
 
 mod common;
 
+mod coincident;
 mod conservation;
 mod diffusion;
 mod hydrostatic;

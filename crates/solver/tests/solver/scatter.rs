@@ -6,14 +6,8 @@
 //! parallel parts are cut from the ring of its indices.
 
 use sph_core::{EvalMode, Kind, RatePair, System, D2};
-use sph_kernels::WendlandC2;
-use sph_solver::Simulation;
 
-type Sim = Simulation<D2, WendlandC2, sph_solver::slots::StandardTerms<D2>>;
-
-fn root() -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use crate::common::{developed_case, CaseSim as Sim};
 
 /// The dam break at dx = 0.025 with a preset, run 30 steps from rest; `viscous`
 /// gives the fluid a laminar viscosity.
@@ -22,23 +16,7 @@ fn developed(preset: &str, viscous: bool) -> Sim {
     if viscous {
         set.push(("fluid.viscosity".into(), "1e-3".into()));
     }
-    developed_case("dambreak", &set, preset)
-}
-
-/// A validation case with overrides and a preset, run 30 steps from its start.
-fn developed_case(case: &str, set: &[(String, String)], preset: &str) -> Sim {
-    let text =
-        std::fs::read_to_string(root().join(format!("validation/{case}/scene.ron"))).unwrap();
-    let (scene, _) = sph_scene::parse_scene(case, &text, set).unwrap();
-    let file = root().join(format!("schemes/{preset}.ron"));
-    let text = std::fs::read_to_string(&file).unwrap();
-    let (scheme, _) = sph_scene::parse_scheme(preset, &text, &[]).unwrap();
-    let mut sim = sph_solver::build::<D2, WendlandC2>(&scene, &scheme).unwrap();
-    let mut step = sph_solver::stepper(&scene, &scheme, &mut sim);
-    for _ in 0..30 {
-        step(&mut sim);
-    }
-    sim
+    developed_case("dambreak", &set, preset, 30)
 }
 
 /// Evaluates in a pool of `threads` threads (checking that the pass runs in
@@ -135,7 +113,7 @@ fn each_pair_once_gives_the_gathered_rates_in_a_periodic_set() {
         ("delta-plus-consistent", false),
         ("molteni", true),
     ] {
-        let mut sim = developed_case("taylor-green", &set, preset);
+        let mut sim = developed_case("taylor-green", &set, preset, 30);
         assert_eq!(sim.cells.is_half(), half, "{preset}");
         check(preset, &mut sim, 2);
     }
@@ -178,7 +156,7 @@ fn each_pair_once_gives_the_gathered_rates_in_both_parallel_plans() {
     for (dx, threads, kind) in [("0.025", 3, "two colours"), ("0.05", 2, "seams")] {
         for preset in ["molteni", "delta-sph"] {
             let set = [("dx".to_string(), dx.to_string())];
-            let mut sim = developed_case("dambreak", &set, preset);
+            let mut sim = developed_case("dambreak", &set, preset, 30);
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
                 .build()

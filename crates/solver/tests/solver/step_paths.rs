@@ -8,23 +8,13 @@
 
 use sph_core::{EvalMode, Kind, Parts, RatePair, State, System, Vector, D2};
 use sph_integrators::{Integrator, IntegratorKind};
-use sph_kernels::WendlandC2;
-use sph_solver::Simulation;
 
-type Sim = Simulation<D2, WendlandC2, sph_solver::slots::StandardTerms<D2>>;
-
-fn root() -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use crate::common::{developed_case, CaseSim as Sim};
 
 /// The dam break at dx = 0.025 with a preset, evaluated once at rest.
 fn dam_break(preset: &str) -> Sim {
-    let text = std::fs::read_to_string(root().join("validation/dambreak/scene.ron")).unwrap();
     let set = [("dx".to_string(), "0.025".to_string())];
-    let (scene, _) = sph_scene::parse_scene("dambreak", &text, &set).unwrap();
-    let text = std::fs::read_to_string(root().join(format!("schemes/{preset}.ron"))).unwrap();
-    let (scheme, _) = sph_scene::parse_scheme(preset, &text, &[]).unwrap();
-    let mut sim = sph_solver::build::<D2, WendlandC2>(&scene, &scheme).unwrap();
+    let mut sim = developed_case("dambreak", &set, preset, 0);
     sim.evaluate(EvalMode::Combined);
     sim
 }

@@ -119,3 +119,39 @@ pub fn sim<T: Shaped<D2>>(
 pub fn jitter(n: usize) -> impl Strategy<Value = Vec<(f64, f64, f64)>> {
     prop::collection::vec((-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0), n * n)
 }
+
+/// A simulation of the validation cases with the standard term slots.
+pub type CaseSim = Simulation<D2, WendlandC2, sph_solver::slots::StandardTerms<D2>>;
+
+/// The workspace root (validation cases and scheme presets).
+pub fn root() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// The scene of a validation case with overrides, the scheme of a preset.
+pub fn case(
+    case: &str,
+    set: &[(String, String)],
+    preset: &str,
+) -> (sph_scene::Scene, sph_scene::SchemeSpec) {
+    let text =
+        std::fs::read_to_string(root().join(format!("validation/{case}/scene.ron"))).unwrap();
+    let (scene, _) = sph_scene::parse_scene(case, &text, set).unwrap();
+    let text = std::fs::read_to_string(root().join(format!("schemes/{preset}.ron"))).unwrap();
+    let (scheme, _) = sph_scene::parse_scheme(preset, &text, &[]).unwrap();
+    (scene, scheme)
+}
+
+/// A validation case with overrides and a scheme preset, built and run `steps`
+/// steps from its start.
+pub fn developed_case(name: &str, set: &[(String, String)], preset: &str, steps: usize) -> CaseSim {
+    let (scene, scheme) = case(name, set, preset);
+    let mut sim = sph_solver::build::<D2, WendlandC2>(&scene, &scheme).unwrap();
+    if steps > 0 {
+        let mut step = sph_solver::stepper(&scene, &scheme, &mut sim);
+        for _ in 0..steps {
+            step(&mut sim);
+        }
+    }
+    sim
+}
