@@ -107,9 +107,15 @@ pub struct Simulation<D: Dim, K: Kernel, T: Term<D>> {
     /// change otherwise.
     max_acc2: Option<f64>,
     rates_valid: bool,
-    /// Index and state of every wall particle from the latest wall pre-pass
-    /// (the indices listed anew with each neighbour list).
+    /// Index and state of every wall particle with fluid in its neighbour list,
+    /// from the latest wall pre-pass (listed anew with each neighbour list), so
+    /// that the pass's parallel split is by work.
     wall_states: Vec<(u32, WallState<D>)>,
+    /// The other wall particles: no fluid in reach while the list lasts, so their
+    /// state, the one of an empty sum, is computed once per list
+    /// (`far_walls_due`).
+    far_walls: Vec<(u32, WallState<D>)>,
+    far_walls_due: bool,
     renorm_out: Vec<RenormalisationOut<D>>,
     rebuilt_mid_step: bool,
     /// The positions have not changed since the list check found no rebuild
@@ -213,6 +219,8 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
             max_acc2: None,
             rates_valid: false,
             wall_states: Vec::new(),
+            far_walls: Vec::new(),
+            far_walls_due: true,
             renorm_out: if needs.any(Needs::RENORMALISATION) {
                 vec![Default::default(); PREPASS_BLOCK.min(n.max(1))]
             } else {
@@ -266,6 +274,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
     /// extrapolated state recomputed from it.
     pub fn restore(&mut self, snap: &State<D>) {
         self.state.restore_from(snap, self.evolved);
+        self.far_walls_due = true;
         self.state_changed();
         self.wall_pass();
     }
@@ -391,14 +400,6 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         if self.config.wall.is_none() {
             return;
         }
-        self.wall_states.clear();
-        let walls = self
-            .kind
-            .iter()
-            .enumerate()
-            .filter(|(_, k)| **k == Kind::Wall);
-        self.wall_states
-            .extend(walls.map(|(i, _)| (i as u32, WallState::default())));
         self.near_fluid.resize(self.kind.len(), true);
         let (cells, kind) = (&self.cells, &self.kind);
         self.near_fluid
@@ -411,6 +412,19 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
                         .list_any(i, |j| kind[j] == Kind::Fluid)
                         .unwrap_or(true);
             });
+        self.wall_states.clear();
+        self.far_walls.clear();
+        for (i, k) in self.kind.iter().enumerate() {
+            if *k == Kind::Wall {
+                let entry = (i as u32, WallState::default());
+                if self.near_fluid[i] {
+                    self.wall_states.push(entry);
+                } else {
+                    self.far_walls.push(entry);
+                }
+            }
+        }
+        self.far_walls_due = true;
     }
 
     /// Whether the fluid particles' neighbour lists hold only the pairs the fused

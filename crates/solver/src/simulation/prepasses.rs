@@ -18,21 +18,30 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         let t0 = Instant::now();
         // The pass reads the fluid's p, ρ and u and gives the walls' ones: its
         // results go into the list of wall particles, then into the fields.
+        // The walls out of the fluid's reach once per list (their state does not
+        // change while it lasts), the others at every evaluation.
         let mut states = std::mem::take(&mut self.wall_states);
+        let mut far = std::mem::take(&mut self.far_walls);
+        let far_due = std::mem::take(&mut self.far_walls_due);
         let f = self.fields();
         self.cells.run_pass_on(&self.kernel, &f, &wall, &mut states);
+        if far_due {
+            self.cells.run_pass_on(&self.kernel, &f, &wall, &mut far);
+        }
         self.u_visc
             .par_iter_mut()
             .zip(self.state.u.par_iter())
             .with_min_len(4096)
             .for_each(|(uv, u)| *uv = *u);
-        for &(i, w) in &states {
+        let written = if far_due { &far[..] } else { &[] };
+        for &(i, w) in states.iter().chain(written) {
             let i = i as usize;
             self.state.p[i] = w.p;
             self.state.rho[i] = w.rho;
             self.u_visc[i] = w.u_ghost;
         }
         self.wall_states = states;
+        self.far_walls = far;
         self.timers.walls += t0.elapsed();
     }
 
