@@ -39,6 +39,19 @@ pub struct PairGeom<D: Dim> {
 }
 
 impl<D: Dim> PairGeom<D> {
+    /// |r_ij| as a denominator: floored at the smallest normal float, so that a
+    /// pair term dividing by r takes its limit at coincident particles (r_ij = 0,
+    /// reached by a pair collapsed in spray), where the numerator and ∇_iW_ij
+    /// vanish, instead of 0/0. Equal to `r` for r > 0 in practice.
+    #[inline(always)]
+    pub fn r_nonzero(&self) -> f64 {
+        self.r.max(f64::MIN_POSITIVE)
+    }
+    /// |r_ij|² as a denominator, floored like [`PairGeom::r_nonzero`].
+    #[inline(always)]
+    pub fn r2_nonzero(&self) -> f64 {
+        self.r2.max(f64::MIN_POSITIVE)
+    }
     /// The same pair seen from j: i and j exchanged, r_ji = −r_ij, ∇_jW_ji = −∇_iW_ij.
     #[inline(always)]
     pub fn swapped(&self) -> Self {

@@ -13,21 +13,13 @@
 
 use sph_core::{Dim, Fields, PairGeom, Rates, Term, TermClass, TermInfo, Vector};
 
-/// |r_ij|² as the denominator of π_ij: for coincident particles (r_ij = 0, reached
-/// by a collapsed pair in spray) the numerator is zero and so is ∇_iW_ij, and the
-/// pair's term, whose limit is (u_ij · e_ij) e_ij W'(0) = 0, is zero instead of 0/0.
-#[inline(always)]
-fn coincident_safe(r2: f64) -> f64 {
-    r2.max(f64::MIN_POSITIVE)
-}
-
 /// Contribution of neighbour j to c (ρ0/ρ_i) Σ_j π_ij ∇_iW_ij V_j, the pair form this
 /// viscosity shares with the δ-LES eddy viscosity (c = α h c0 here, K ν_ij there).
 #[inline(always)]
 pub fn viscous_pair<D: Dim>(f: &Fields<'_, D>, g: &PairGeom<D>, c: f64, rho0: f64) -> D::V {
     let (i, j) = (g.i, g.j);
-    // (u_j − u_i)·(r_j − r_i) = (u_i − u_j)·r_ij.
-    let pi_ij = (f.u_visc[i] - f.u_visc[j]).dot(g.r_ij) / coincident_safe(g.r2);
+    // (u_j − u_i)·(r_j − r_i) = (u_i − u_j)·r_ij; zero for coincident particles.
+    let pi_ij = (f.u_visc[i] - f.u_visc[j]).dot(g.r_ij) / g.r2_nonzero();
     g.grad_w * (c * rho0 / f.rho[i] * pi_ij * f.vol(j))
 }
 
@@ -41,7 +33,7 @@ pub fn viscous_pair_both<D: Dim>(
     rho0: f64,
 ) -> (D::V, D::V) {
     let (i, j) = (g.i, g.j);
-    let s = c * rho0 * (f.u_visc[i] - f.u_visc[j]).dot(g.r_ij) / coincident_safe(g.r2);
+    let s = c * rho0 * (f.u_visc[i] - f.u_visc[j]).dot(g.r_ij) / g.r2_nonzero();
     (
         g.grad_w * (s * f.vol(j) / f.rho[i]),
         g.grad_w * (-s * f.vol(i) / f.rho[j]),

@@ -73,7 +73,7 @@ impl RiemannSph {
         let r_ji = -g.r_ij;
         // Coincident particles (r = 0): e = 0 and the pair adds nothing (∇W = 0),
         // instead of 0/0.
-        let e = r_ji * (1.0 / g.r.max(f64::MIN_POSITIVE));
+        let e = r_ji * (1.0 / g.r_nonzero());
         let uj = if fluid_j { f.u[j] } else { f.u_visc[j] };
         let (ui_n, uj_n) = (f.u[i].dot(e), uj.dot(e));
         let (pi, pj) = (f.p[i], f.p[j]);
@@ -122,7 +122,7 @@ impl<D: Dim> Term<D> for RiemannSph {
         let flux = self.flux(f, g);
         let vj = f.vol(g.j);
         // (2u_E − (u_i + u_j)) · ∇_iW_ij = flux.du (e_ij · ∇_iW_ij): ∇_iW_ij ∥ e_ij.
-        let e_grad = -g.r_ij.dot(g.grad_w) / g.r.max(f64::MIN_POSITIVE);
+        let e_grad = -g.r_ij.dot(g.grad_w) / g.r_nonzero();
         acc.drho -= f.rho[g.i] * flux.du * e_grad * vj;
         acc.du += g.grad_w * (-flux.dp * vj / f.rho[g.i]);
     }
@@ -140,7 +140,7 @@ impl<D: Dim> Term<D> for RiemannSph {
     ) {
         let flux = self.flux(f, g);
         let (i, j) = (g.i, g.j);
-        let e_grad = -g.r_ij.dot(g.grad_w) / g.r.max(f64::MIN_POSITIVE);
+        let e_grad = -g.r_ij.dot(g.grad_w) / g.r_nonzero();
         acc_i.drho -= f.rho[i] * flux.du * e_grad * f.vol(j);
         acc_j.drho += f.rho[j] * flux.du * e_grad * f.vol(i);
         acc_i.du += g.grad_w * (-flux.dp * f.vol(j) / f.rho[i]);

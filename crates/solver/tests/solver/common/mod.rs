@@ -128,24 +128,14 @@ pub fn root() -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// The scene of a validation case with overrides, the scheme of a preset.
-pub fn case(
-    case: &str,
-    set: &[(String, String)],
-    preset: &str,
-) -> (sph_scene::Scene, sph_scene::SchemeSpec) {
+/// A validation case with overrides and a scheme preset, built and run `steps`
+/// steps from its start.
+pub fn developed_case(case: &str, set: &[(String, String)], preset: &str, steps: usize) -> CaseSim {
     let text =
         std::fs::read_to_string(root().join(format!("validation/{case}/scene.ron"))).unwrap();
     let (scene, _) = sph_scene::parse_scene(case, &text, set).unwrap();
     let text = std::fs::read_to_string(root().join(format!("schemes/{preset}.ron"))).unwrap();
     let (scheme, _) = sph_scene::parse_scheme(preset, &text, &[]).unwrap();
-    (scene, scheme)
-}
-
-/// A validation case with overrides and a scheme preset, built and run `steps`
-/// steps from its start.
-pub fn developed_case(name: &str, set: &[(String, String)], preset: &str, steps: usize) -> CaseSim {
-    let (scene, scheme) = case(name, set, preset);
     let mut sim = sph_solver::build::<D2, WendlandC2>(&scene, &scheme).unwrap();
     if steps > 0 {
         let mut step = sph_solver::stepper(&scene, &scheme, &mut sim);
