@@ -10,11 +10,17 @@
 //!
 //! Which of the two: from the exit point, look back into the domain along the
 //! inward normal of the face the particle crossed, and take the first particle
-//! within one kernel support of that line. A wall particle means the particle
-//! came through that wall; a fluid particle, or nothing, means it left the fluid
-//! through an open side. (A particle leaving the top over a dry stretch of floor
-//! finds the floor first and is counted as a failure: the test errs on the side
-//! of stopping.)
+//! within 0.75 Δx of that line. A wall particle means the particle came through
+//! that wall; a fluid particle, or nothing, means it left the fluid through an
+//! open side. A line through a wall's body passes within Δx/2 of one of its rows
+//! in 2D and within Δx/√2 of one of its lattice lines in 3D, so a particle that
+//! crossed the wall layers always finds one. A splash that clears the top of a
+//! wall, flying above its last row by more than 0.75 Δx, finds none and is lost
+//! spray. (With a whole kernel support as the line's reach, such a splash found
+//! the wall's top particles and stopped the dam break with `delta-ale` at
+//! t = 1.96 s as a failure.) A particle leaving the top over a dry stretch of
+//! floor finds the floor first and is counted as a failure: the test errs on the
+//! side of stopping.
 //!
 //! A fluid particle whose density leaves the band ρ0(1 ± b) stops the run as
 //! unstable, unless it is *spray*: its kernel support holds fewer particles
@@ -40,6 +46,11 @@ use sph_kernels::Kernel;
 /// Fraction of the initial fluid particles a run may lose before it is stopped
 /// as unstable.
 pub const MAX_LOST_FRACTION: f64 = 0.01;
+
+/// The reach of the inward line of an exit, in particle spacings (see the module
+/// docs): above Δx/√2, the farthest a line through a wall's body can pass from
+/// its lattice lines, and below Δx.
+pub const EXIT_LINE_REACH: f64 = 0.75;
 
 /// What the lost particles took out of the run, cumulative.
 #[derive(Copy, Clone, Debug, Default, PartialEq, serde::Serialize)]
@@ -68,11 +79,12 @@ impl Lost {
 }
 
 /// For fluid particle `i`, found outside the domain: the wall particle it came
-/// through (the first particle on the inward line from its position, see the
-/// module docs), or `None` when it left through an open side.
+/// through (the first particle within 0.75 `dx` of the inward line from its
+/// position, see the module docs), or `None` when it left through an open side.
 pub fn exit_wall<D: Dim, K: Kernel, T: Shaped<D>>(
     sim: &Simulation<D, K, T>,
     i: usize,
+    dx: f64,
 ) -> Option<usize> {
     let g = &sim.cells.grid;
     let x = sim.state.x[i];
@@ -96,7 +108,8 @@ pub fn exit_wall<D: Dim, K: Kernel, T: Shaped<D>>(
         }
     }
     let (a, _, inward) = face?;
-    let r2 = sim.cells.radius * sim.cells.radius;
+    let reach = EXIT_LINE_REACH * dx;
+    let r2 = reach * reach;
     let s = &sim.state;
     let first = (0..s.len())
         .into_par_iter()

@@ -240,9 +240,10 @@ fn sort_out_of_band<D: Dim, K: Kernel, T: Shaped<D>>(
 fn sort_escaped<D: Dim, K: Kernel, T: Shaped<D>>(
     sim: &Simulation<D, K, T>,
     escaped: &[usize],
+    dx: f64,
 ) -> Result<Vec<usize>, (usize, String)> {
     for &i in escaped {
-        if let Some(w) = crate::lost::exit_wall(sim, i) {
+        if let Some(w) = crate::lost::exit_wall(sim, i, dx) {
             return Err((
                 i,
                 format!(
@@ -328,7 +329,7 @@ pub fn run<D: Dim, K: Kernel, T: Shaped<D>, O: Observer<D> + ?Sized>(
             }
         }
         if failure.is_none() && !found.escaped.is_empty() {
-            match sort_escaped(sim, &found.escaped) {
+            match sort_escaped(sim, &found.escaped, settings.dx) {
                 Err(f) => failure = Some(f),
                 Ok(l) => gone.extend(l),
             }

@@ -96,11 +96,32 @@ fn an_exit_through_a_wall_is_told_from_one_through_an_open_side() {
     // Above the open top, and out of the open left side: fluid first, or nothing.
     sim.state.x[b] = DVec2::new(0.5, 1.25);
     sim.state.x[c] = DVec2::new(-0.25, 1.1);
-    let w = sph_solver::lost::exit_wall(&sim, a).expect("came through the floor");
+    let dx = 0.05;
+    let w = sph_solver::lost::exit_wall(&sim, a, dx).expect("came through the floor");
     assert_eq!(sim.kind[w], Kind::Wall);
     assert!(sim.state.x[w].y < 0.0 && (sim.state.x[w].x - 0.5).abs() < 0.1);
-    assert_eq!(sph_solver::lost::exit_wall(&sim, b), None);
-    assert_eq!(sph_solver::lost::exit_wall(&sim, c), None);
+    assert_eq!(sph_solver::lost::exit_wall(&sim, b, dx), None);
+    assert_eq!(sph_solver::lost::exit_wall(&sim, c, dx), None);
+    // The floor seen edge-on: lift the fluid 0.15 m clear of it, and let particles
+    // leave through the left side at heights through the wall rows (y = −0.025,
+    // −0.075, −0.125) and over the top row. Through the rows is through the wall;
+    // 0.9 Δx above the top row, as a splash clearing the top of a wall, is an open
+    // side, though the top row lies well within a kernel support of the line.
+    for &k in &fluid[3..] {
+        sim.state.x[k].y += 0.15;
+    }
+    for (y, through) in [(-0.06, true), (-0.125, true), (-0.012, true), (0.02, false)] {
+        sim.state.x[c] = DVec2::new(-0.25, y);
+        let w = sph_solver::lost::exit_wall(&sim, c, dx);
+        assert_eq!(w.is_some(), through, "exit at y = {y}: {w:?}");
+        if let Some(w) = w {
+            assert!(sim.state.x[w].x < 0.1 && (sim.state.x[w].y - y).abs() < 0.75 * dx);
+        }
+    }
+    assert!(
+        sim.cells.radius > 0.045,
+        "the top row is within a support of the line"
+    );
     // Without walls, the same exit is through an open side.
     let mut free = sim_in(
         set(&jit, 20, false, |_, _| 1000.0),
@@ -109,7 +130,7 @@ fn an_exit_through_a_wall_is_told_from_one_through_an_open_side() {
         true,
     );
     free.state.x[0] = DVec2::new(0.5, -0.25);
-    assert_eq!(sph_solver::lost::exit_wall(&free, 0), None);
+    assert_eq!(sph_solver::lost::exit_wall(&free, 0, dx), None);
 }
 
 /// A 10 × 10 block of water at rest and a 2 × 2 droplet 0.5 m away, no gravity;
