@@ -11,7 +11,8 @@
 //!   `sph_solver::taylor_green`).
 //!
 //! `cargo run --release -p sph-solver --example diffusion_study -- hydrostatic [--write]`
-//! (`--write` stores the table in `validation/<case>/results.md`; `--only a,b`
+//! (`--write` stores the table in `validation/<case>/results.md`, in place of the
+//! table there with the same header, keeping the text around it; `--only a,b`
 //! runs the named presets only, and prints their rows).
 
 use sph_scene::{parse_scene, parse_scheme, SchemeSpec};
@@ -204,7 +205,33 @@ fn main() {
     // A partial run (`--only`) never overwrites the full table.
     if args.iter().any(|a| a == "--write") && !args.iter().any(|a| a == "--only") {
         let path = root().join(format!("validation/{case}/results.md"));
-        std::fs::write(&path, out).unwrap();
+        let old = std::fs::read_to_string(&path).unwrap_or_default();
+        std::fs::write(&path, splice_table(&old, &md)).unwrap();
         eprintln!("wrote {}", path.display());
     }
+}
+
+/// `old` with the table that starts with `table`'s header line replaced by
+/// `table`, and the text around it, written by hand, kept; `table` alone when
+/// `old` has no such table.
+fn splice_table(old: &str, table: &str) -> String {
+    let header = table.lines().next().unwrap_or_default();
+    let lines: Vec<&str> = old.lines().collect();
+    let Some(start) = lines.iter().position(|l| *l == header) else {
+        return format!("{table}\n");
+    };
+    let end = start
+        + lines[start..]
+            .iter()
+            .take_while(|l| l.starts_with('|'))
+            .count();
+    let mut out = String::new();
+    for l in &lines[..start] {
+        let _ = writeln!(out, "{l}");
+    }
+    out.push_str(table);
+    for l in &lines[end..] {
+        let _ = writeln!(out, "{l}");
+    }
+    out
 }
