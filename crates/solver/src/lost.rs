@@ -79,8 +79,9 @@ impl Lost {
 }
 
 /// For fluid particle `i`, found outside the domain: the wall particle it came
-/// through (the first particle within 0.75 `dx` of the inward line from its
-/// position, see the module docs), or `None` when it left through an open side.
+/// through (the first particle within [`EXIT_LINE_REACH`] · `dx` of the inward
+/// line from its position, see the module docs), or `None` when it left through
+/// an open side.
 pub fn exit_wall<D: Dim, K: Kernel, T: Shaped<D>>(
     sim: &Simulation<D, K, T>,
     i: usize,

@@ -115,7 +115,8 @@ fn an_exit_through_a_wall_is_told_from_one_through_an_open_side() {
         let w = sph_solver::lost::exit_wall(&sim, c, dx);
         assert_eq!(w.is_some(), through, "exit at y = {y}: {w:?}");
         if let Some(w) = w {
-            assert!(sim.state.x[w].x < 0.1 && (sim.state.x[w].y - y).abs() < 0.75 * dx);
+            let reach = sph_solver::lost::EXIT_LINE_REACH * dx;
+            assert!(sim.state.x[w].x < 0.1 && (sim.state.x[w].y - y).abs() < reach);
         }
     }
     assert!(
