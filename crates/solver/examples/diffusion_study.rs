@@ -146,7 +146,7 @@ fn taylor_green() -> String {
         "delta-ale",
     ];
     let mut md = String::from(
-        "| scheme | α | nx | status | decay rate b (exact −0.790) | decay-rate error | L1 velocity | L1 pressure | wall s |\n|---|---|---|---|---|---|---|---|---|\n",
+        "| scheme | α | nx | status | decay rate b (exact −0.790) | decay-rate error | L1 velocity | L1 velocity, PySPH's measure | L1 pressure | wall s |\n|---|---|---|---|---|---|---|---|---|---|\n",
     );
     let all = all_presets();
     for nx in [25usize, 50, 100] {
@@ -173,10 +173,11 @@ fn taylor_green() -> String {
                 _ => format!("unstable at t = {:.2} s", r.outcome.t),
             };
             let line = format!(
-                "| {name} | {alpha} | {nx} | {status} | {:.4} | {:.2} % | {:.2} % | {:.2} % | {:.1} |\n",
+                "| {name} | {alpha} | {nx} | {status} | {:.4} | {:.2} % | {:.2} % | {:.2} % | {:.2} % | {:.1} |\n",
                 e.decay_rate,
                 100.0 * e.decay_rate_error,
                 100.0 * e.l1_velocity,
+                100.0 * e.l1_velocity_pysph,
                 100.0 * e.l1_pressure,
                 r.outcome.wall_seconds
             );
