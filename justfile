@@ -31,15 +31,16 @@ study CASE:
     cargo run --release -p sph-solver --example diffusion_study -- {{CASE}} --write
 
 # Cost per particle-step from 10⁴ to 10⁶ particles (2D dam break) and 10⁵ in 3D,
-# 1 and 2 threads, timed from rest (JSON lines in out/bench/scaling.jsonl)
+# 1 and 2 threads, timed from rest, the host's reference loop beside each round
+# (JSON lines in out/bench/scaling.jsonl)
 bench-scaling:
     cargo build --release -p sph-cli
     mkdir -p out/bench
     rm -f out/bench/scaling.jsonl
-    ./target/release/sph bench --set dx=0.0155 --warmup 0 --steps 400 --rounds 4 --json >> out/bench/scaling.jsonl
-    ./target/release/sph bench --set dx=0.0047 --warmup 0 --steps 60 --rounds 4 --json >> out/bench/scaling.jsonl
-    ./target/release/sph bench --set dx=0.00143 --warmup 0 --steps 8 --rounds 4 --json >> out/bench/scaling.jsonl
-    ./target/release/sph bench validation/dambreak-3d/scene.ron --set dx=0.013 --warmup 0 --steps 30 --rounds 4 --json >> out/bench/scaling.jsonl
+    ./target/release/sph bench --set dx=0.0155 --warmup 0 --steps 400 --rounds 4 --reference --json >> out/bench/scaling.jsonl
+    ./target/release/sph bench --set dx=0.0047 --warmup 0 --steps 60 --rounds 4 --reference --json >> out/bench/scaling.jsonl
+    ./target/release/sph bench --set dx=0.00143 --warmup 0 --steps 8 --rounds 4 --reference --json >> out/bench/scaling.jsonl
+    ./target/release/sph bench validation/dambreak-3d/scene.ron --set dx=0.013 --warmup 0 --steps 30 --rounds 4 --reference --json >> out/bench/scaling.jsonl
 
 # criterion micro-benchmarks: kernel, neighbour search, fused pair pass
 micro-bench:

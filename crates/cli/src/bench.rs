@@ -37,6 +37,12 @@ pub struct BenchArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Time the host's reference loop (a balanced 21-neighbour gather with no SPH,
+    /// `sph_solver::host_reference`) on each pool right before and after every
+    /// timing, and print its two-thread efficiency per round beside the step's:
+    /// on a shared virtual machine, what the host gave two threads at that moment.
+    #[arg(long)]
+    pub reference: bool,
     /// Also time each scheme without each of its optional terms (from t = 0, about
     /// 0.3 s per timing, median of seven rounds) and print every term's share of a step's cost.
     #[arg(long)]
@@ -89,6 +95,7 @@ pub fn bench(a: BenchArgs) -> ExitCode {
             a.steps,
             &threads,
             a.rounds.max(1),
+            a.reference,
         ) {
             Ok(r) => all.push((scene.name.clone(), scheme.name.clone(), r)),
             Err(e) => {
@@ -301,6 +308,7 @@ fn print_one(scene: &str, scheme: &str, rows: &Rows, steps: usize, warmup: f64) 
             "parallel efficiency {t1} → {tn} threads: {:.0} %{of}",
             100.0 * eff
         );
+        print_reference(*t1, r1, *tn, rn);
         // Per second of CPU time the threads received: what the host took removed.
         if let (Some(s1), Some(sn)) = (r1.steal_fraction, rn.steal_fraction) {
             if s1.max(sn) > STEAL_WARNING && s1 < 1.0 && sn < 1.0 {
@@ -311,4 +319,64 @@ fn print_one(scene: &str, scheme: &str, rows: &Rows, steps: usize, warmup: f64) 
             }
         }
     }
+}
+
+/// Host reference efficiency at which the host counts as giving the threads a
+/// full core each.
+const HOST_FULL: f64 = 0.9;
+
+/// Per round, the step's efficiency from `t1` to `tn` threads and the host
+/// reference loop's, timed beside it (`sph bench --reference`).
+fn print_reference(
+    t1: usize,
+    r1: &sph_solver::BenchResult,
+    tn: usize,
+    rn: &sph_solver::BenchResult,
+) {
+    let (a, b) = (&r1.round_reference_seconds, &rn.round_reference_seconds);
+    if a.is_empty() || a.len() != b.len() {
+        return;
+    }
+    let k = tn as f64 / t1 as f64;
+    let host: Vec<f64> = a.iter().zip(b).map(|(x, y)| x / y / k).collect();
+    let step: Vec<f64> = r1
+        .round_particle_steps_per_second
+        .iter()
+        .zip(&rn.round_particle_steps_per_second)
+        .map(|(x, y)| y / x / k)
+        .collect();
+    let percent = |v: &[f64]| {
+        v.iter()
+            .map(|x| format!("{:.0}", 100.0 * x))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    println!(
+        "efficiency {t1} → {tn} threads per round, in %: the step {}; the host reference ({} items of a 21-neighbour gather, no SPH, timed before and after each timing) {}",
+        percent(&step),
+        sph_solver::REFERENCE_ITEMS,
+        percent(&host)
+    );
+    let full: Vec<f64> = step
+        .iter()
+        .zip(&host)
+        .filter(|(_, h)| **h >= HOST_FULL)
+        .map(|(s, _)| *s)
+        .collect();
+    let relative: Vec<f64> = step.iter().zip(&host).map(|(s, h)| s / h).collect();
+    let in_full = if full.is_empty() {
+        String::new()
+    } else {
+        format!(
+            "; the step's efficiency in them: median {:.0} %",
+            100.0 * sph_solver::metrics::median(full.clone())
+        )
+    };
+    println!(
+        "rounds in which the host reference reached {:.0} %: {} of {}{in_full}; the step's efficiency over the reference's, median of all rounds: {:.2}",
+        100.0 * HOST_FULL,
+        full.len(),
+        step.len(),
+        sph_solver::metrics::median(relative)
+    );
 }

@@ -189,3 +189,52 @@ fn bench_gives_the_efficiency_of_the_medians_and_of_each_round() {
     approx::assert_abs_diff_eq!(percent("threads: "), of_medians, epsilon = 1.0);
     approx::assert_abs_diff_eq!(percent("own ratios: "), of_rounds, epsilon = 1.0);
 }
+
+#[test]
+fn bench_times_the_host_reference_beside_each_round_when_asked() {
+    // Without the flag: no reference timings.
+    let plain = bench_rows("plain-wcsph", "1,2", "2");
+    for row in &plain {
+        let r = &row["result"]["round_reference_seconds"];
+        assert_eq!(r.as_array().map(Vec::len), Some(0), "{row}");
+    }
+    let out = bench_output("plain-wcsph", "1,2", "3", &["--json", "--reference"]);
+    let rows: Vec<serde_json::Value> = serde_json::from_slice(&out).expect("JSON");
+    let seconds = |row: &serde_json::Value| -> Vec<f64> {
+        row["result"]["round_reference_seconds"]
+            .as_array()
+            .expect("the reference timings")
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    };
+    // One per round and count, each a positive time of a few milliseconds per
+    // step (about 15 ms on one thread of the AMD EPYC host; a second is far off).
+    for row in &rows {
+        let s = seconds(row);
+        assert_eq!(s.len(), 3, "{row}");
+        assert!(s.iter().all(|x| *x > 0.0 && *x < 1.0), "{row}");
+    }
+    // The memory figures do not count the reference loop's arrays (3 MB, about
+    // 450 B per particle of this 7 000-particle set).
+    if cfg!(target_os = "linux") {
+        for (a, b) in plain.iter().zip(&rows) {
+            let data = |r: &serde_json::Value| r["result"]["data_bytes_per_particle"].as_f64();
+            let (a, b) = (data(a).unwrap(), data(b).unwrap());
+            assert!((b - a).abs() < 100.0, "{a} against {b}");
+        }
+    }
+    // The text gives both efficiencies per round and the rounds' summary.
+    let text =
+        String::from_utf8(bench_output("plain-wcsph", "1,2", "2", &["--reference"])).unwrap();
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("efficiency 1 → 2 threads per round, in %: the step "))
+        .expect("the per-round line");
+    assert!(line.contains("the host reference"), "{line}");
+    assert!(
+        text.lines()
+            .any(|l| l.starts_with("rounds in which the host reference reached 90 %: ")),
+        "{text}"
+    );
+}

@@ -1,6 +1,7 @@
 //! The benchmark of `sph bench`: a preset simulation warmed up, then timed under
 //! each thread count, in rounds that alternate the counts.
 
+use crate::host_reference::{HostLoops, Shape};
 use crate::{build, memory, steal, stepper, Simulation, StandardTerms, Timers};
 use sph_core::{Dim, System};
 use sph_kernels::Kernel;
@@ -82,7 +83,20 @@ pub struct BenchResult {
     pub round_particle_steps_per_second: Vec<f64>,
     /// Simulated time at the start of every round, in the order they ran.
     pub round_start_times: Vec<f64>,
+    /// Seconds per step of the host's reference loop ([`crate::host_reference`]:
+    /// the gather, [`REFERENCE_ITEMS`] items) on this count's pool in every round,
+    /// in the order they ran: the mean of a timing right before the round's steps
+    /// and one right after. Empty unless the benchmark was asked for it.
+    pub round_reference_seconds: Vec<f64>,
 }
+
+/// Items of the reference loop: about the particles of the dam break at 10⁴.
+pub const REFERENCE_ITEMS: usize = 11_000;
+/// Steps of the reference loop on each side of a timing (about 30 ms on one
+/// thread of the AMD EPYC host).
+const REFERENCE_STEPS: usize = 2;
+/// The reference loop's shape.
+const REFERENCE_SHAPE: Shape = Shape::Gather { divide: true };
 
 /// The benchmark of [`crate::bench_scene_rounds`] for dimension `D` and kernel `K`.
 pub(crate) fn bench_with<D: Dim, K: Kernel>(
@@ -92,7 +106,11 @@ pub(crate) fn bench_with<D: Dim, K: Kernel>(
     steps: usize,
     threads: &[usize],
     rounds: usize,
+    reference: bool,
 ) -> Result<Vec<(usize, BenchResult)>, String> {
+    // Allocated and touched before the memory baseline, so that the figures per
+    // particle do not count it.
+    let mut loops = reference.then(|| HostLoops::new(REFERENCE_ITEMS));
     let base = Base {
         resident: memory::resident(),
         anonymous: memory::anonymous(),
@@ -120,7 +138,14 @@ pub(crate) fn bench_with<D: Dim, K: Kernel>(
         // the steps of a flow that develops cost more as it goes, and a fixed
         // order would give them to the last count every round.
         for k in round_order(threads.len(), round) {
-            let row = time_steps(&mut sim, &mut step, &pools[k], threads[k], steps, base);
+            let before = loops
+                .as_mut()
+                .map(|l| l.time(&pools[k], REFERENCE_SHAPE, REFERENCE_STEPS));
+            let mut row = time_steps(&mut sim, &mut step, &pools[k], threads[k], steps, base);
+            if let (Some(l), Some(b)) = (loops.as_mut(), before) {
+                let after = l.time(&pools[k], REFERENCE_SHAPE, REFERENCE_STEPS);
+                row.round_reference_seconds = vec![0.5 * (b + after)];
+            }
             all[k].push(row);
         }
     }
@@ -206,6 +231,7 @@ fn time_steps<D: Dim, K: Kernel>(
         rounds: 1,
         round_particle_steps_per_second: vec![particle_steps_per_second],
         round_start_times: vec![sim_t0],
+        round_reference_seconds: Vec::new(),
         simulated_time: sim.time(),
         simulated_span: sim.time() - sim_t0,
     }
@@ -230,12 +256,17 @@ fn median_round(mut rows: Vec<BenchResult>) -> BenchResult {
         .iter()
         .flat_map(|r| r.round_start_times.clone())
         .collect();
+    let reference: Vec<f64> = rows
+        .iter()
+        .flat_map(|r| r.round_reference_seconds.clone())
+        .collect();
     let mut order: Vec<usize> = (0..rows.len()).collect();
     order.sort_by(|&a, &b| figures[a].total_cmp(&figures[b]));
     let mut r = rows.swap_remove(order[(order.len() - 1) / 2]);
     r.rounds = figures.len();
     r.round_particle_steps_per_second = figures;
     r.round_start_times = starts;
+    r.round_reference_seconds = reference;
     r
 }
 
@@ -274,6 +305,7 @@ mod tests {
             rounds: 1,
             round_particle_steps_per_second: vec![x],
             round_start_times: vec![0.0],
+            round_reference_seconds: vec![1.0 / x],
         }
     }
 
@@ -286,6 +318,11 @@ mod tests {
         assert_eq!(
             r.round_particle_steps_per_second,
             vec![5.0, 1.0, 4.0, 2.0, 3.0]
+        );
+        // The reference timings stay with their rounds, in order.
+        assert_eq!(
+            r.round_reference_seconds,
+            [5.0, 1.0, 4.0, 2.0, 3.0].map(|x| 1.0 / x).to_vec()
         );
         // Even count: the lower middle.
         assert_eq!(

@@ -14,6 +14,7 @@ pub mod channel_flows;
 pub mod drops;
 mod flow_bound;
 mod fused;
+pub mod host_reference;
 pub mod lost;
 pub mod memory;
 pub mod metrics;
@@ -28,7 +29,7 @@ pub mod taylor_green;
 pub mod term_cost;
 
 use bench::bench_with;
-pub use bench::BenchResult;
+pub use bench::{BenchResult, REFERENCE_ITEMS};
 pub use channel_flows::ChannelFlow;
 pub use drops::{DropState, FreeDrop};
 pub use lost::Lost;
@@ -350,7 +351,7 @@ pub fn bench_scene(
     steps: usize,
     threads: &[usize],
 ) -> Result<Vec<(usize, BenchResult)>, String> {
-    bench_scene_rounds(scene, scheme, warmup, steps, threads, 1)
+    bench_scene_rounds(scene, scheme, warmup, steps, threads, 1, false)
 }
 
 /// [`bench_scene`] in `rounds` rounds that alternate the thread counts, every
@@ -358,7 +359,9 @@ pub fn bench_scene(
 /// that every count sees the machine over the same span and, as often first as
 /// last, the same stage of a developing flow; each count's result is its median
 /// round ([`BenchResult::round_particle_steps_per_second`] and
-/// [`BenchResult::round_start_times`] list them all).
+/// [`BenchResult::round_start_times`] list them all). With `reference`, each
+/// timing is bracketed by timings of the host's reference loop on the same pool
+/// ([`host_reference`], [`BenchResult::round_reference_seconds`]).
 pub fn bench_scene_rounds(
     scene: &Scene,
     scheme: &SchemeSpec,
@@ -366,11 +369,12 @@ pub fn bench_scene_rounds(
     steps: usize,
     threads: &[usize],
     rounds: usize,
+    reference: bool,
 ) -> Result<Vec<(usize, BenchResult)>, String> {
     dispatch!(
         scene,
         scheme,
         bench_with,
-        (scene, scheme, warmup, steps, threads, rounds)
+        (scene, scheme, warmup, steps, threads, rounds, reference)
     )
 }
