@@ -9,7 +9,7 @@
 //! round run next to each other, every other round in reverse order, and the
 //! medians of the rounds are compared, as `sph bench --rounds` does).
 
-use sph_solver::host_reference::{HostLoops, Shape};
+use sph_solver::host_reference::{self, HostLoops, Shape};
 
 fn median(v: &mut [f64]) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -24,19 +24,11 @@ fn main() {
     let n = args.first().copied().unwrap_or(11_000).max(256);
     let steps = args.get(1).copied().unwrap_or(60).max(1);
     let rounds = args.get(2).copied().unwrap_or(8).max(1);
-    let pools: Vec<rayon::ThreadPool> = [1, 2]
-        .iter()
-        .map(|&t| {
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(t)
-                .build()
-                .expect("thread pool")
-        })
-        .collect();
+    let pools = host_reference::pools(&[1, 2]).expect("thread pools");
     let mut d = HostLoops::new(n);
     println!(
         "{n} items, {} loops per step, {steps} steps per round, {rounds} rounds",
-        sph_solver::host_reference::LOOPS
+        host_reference::LOOPS
     );
     println!("shape         µs per step, 1 thread   2 threads   efficiency");
     for shape in Shape::ALL {

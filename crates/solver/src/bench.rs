@@ -123,15 +123,7 @@ pub(crate) fn bench_with<D: Dim, K: Kernel>(
     while sim.time() < warmup {
         step(&mut sim);
     }
-    let pools = threads
-        .iter()
-        .map(|&t| {
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(t.max(1))
-                .build()
-                .map_err(|e| e.to_string())
-        })
-        .collect::<Result<Vec<_>, _>>()?;
+    let pools = crate::host_reference::pools(threads)?;
     let mut all: Vec<Vec<BenchResult>> = vec![Vec::new(); threads.len()];
     for round in 0..rounds.max(1) {
         // Every other round runs the counts in reverse (1, 2, then 2, 1, ...):

@@ -151,6 +151,19 @@ impl HostLoops {
     }
 }
 
+/// One rayon pool per thread count, for timings that alternate the counts.
+pub fn pools(counts: &[usize]) -> Result<Vec<rayon::ThreadPool>, String> {
+    counts
+        .iter()
+        .map(|&t| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(t.max(1))
+                .build()
+                .map_err(|e| e.to_string())
+        })
+        .collect()
+}
+
 fn compute(x: &mut f64, shape: Shape) {
     match shape {
         Shape::Chain => {
@@ -187,15 +200,7 @@ mod tests {
     /// same whatever the split, so the two timings compare.
     #[test]
     fn the_loops_give_the_same_items_on_one_thread_and_on_two() {
-        let pools: Vec<rayon::ThreadPool> = [1, 2]
-            .iter()
-            .map(|&t| {
-                rayon::ThreadPoolBuilder::new()
-                    .num_threads(t)
-                    .build()
-                    .unwrap()
-            })
-            .collect();
+        let pools = pools(&[1, 2]).unwrap();
         for shape in Shape::ALL {
             let mut a = HostLoops::new(1000);
             let mut b = HostLoops::new(1000);
