@@ -7,7 +7,8 @@ example (Re = 100, c0 = 10 U, its own kernel and h) to t = 2 for each PySPH sche
 asked for, and computes the two figures of validation/taylor-green from its
 results.npz: the decay-rate error of a least-squares fit of ln E_k(t) against 2b
 (and of ln max |u| against b, the figure quoted for PySPH), and PySPH's own L1 velocity error at the last output (mean ||u| − |u_e|| over the
-mean |u_e|, this project's `l1_velocity_pysph`). Results: out/peers/taylor_green.json.
+mean |u_e|, this project's `l1_velocity_pysph`). Results: out/peers/taylor_green.json
+(and out/peers/taylor_green_nxN.json, kept when another nx runs).
 
     python3 validation/peers/pysph_taylor_green.py [--nx 50] [--schemes tvf,edac]
 
@@ -94,8 +95,10 @@ def main():
                   f"decay-rate error {100 * r['decay_rate_error']:.2f} % "
                   f"(max-speed fit {100 * r['decay_rate_error_max_speed']:.2f} %), "
                   f"L1 {100 * r['l1_velocity_pysph']:.2f} %", flush=True)
-    (peers.OUT / "taylor_green.json").write_text(json.dumps(rows, indent=1))
-    print(f"wrote {peers.OUT / 'taylor_green.json'}")
+    # The latest run, and one file per nx that a run at another nx keeps.
+    for name in ("taylor_green.json", f"taylor_green_nx{a.nx}.json"):
+        (peers.OUT / name).write_text(json.dumps(rows, indent=1))
+        print(f"wrote {peers.OUT / name}")
 
 
 if __name__ == "__main__":
