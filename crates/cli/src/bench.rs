@@ -364,18 +364,19 @@ fn print_reference(
         .map(|(s, _)| *s)
         .collect();
     let relative: Vec<f64> = step.iter().zip(&host).map(|(s, h)| s / h).collect();
+    let n_full = full.len();
     let in_full = if full.is_empty() {
         String::new()
     } else {
         format!(
             "; the step's efficiency in them: median {:.0} %",
-            100.0 * sph_solver::metrics::median(full.clone())
+            100.0 * sph_solver::metrics::median(full)
         )
     };
     println!(
         "rounds in which the host reference reached {:.0} %: {} of {}{in_full}; the step's efficiency over the reference's, median of all rounds: {:.2}",
         100.0 * HOST_FULL,
-        full.len(),
+        n_full,
         step.len(),
         sph_solver::metrics::median(relative)
     );

@@ -92,16 +92,6 @@ impl HostLoops {
         }
     }
 
-    /// Number of items.
-    pub fn len(&self) -> usize {
-        self.out.len()
-    }
-
-    /// True when there are no items (never: at least 256).
-    pub fn is_empty(&self) -> bool {
-        self.out.is_empty()
-    }
-
     /// One step: [`LOOPS`] parallel loops of `shape`, on the current rayon pool.
     pub fn step(&mut self, shape: Shape) {
         for _ in 0..LOOPS {
@@ -188,7 +178,7 @@ fn compute(x: &mut f64, shape: Shape) {
             }
             *x = v.iter().sum::<f64>() * 0.125;
         }
-        Shape::Gather { .. } => {}
+        Shape::Gather { .. } => unreachable!("gathers read their neighbours"),
     }
 }
 
