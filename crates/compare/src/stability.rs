@@ -19,7 +19,8 @@
 use crate::jobs::{Job, RunRow};
 use crate::plot::{stability_map, MapPanel};
 use serde::Serialize;
-use sph_scene::{DensityDiffusionSpec, Scene, SchemeSpec, SoundSpeed};
+use sph_core::Model;
+use sph_scene::{Scene, SchemeSpec, SoundSpeed};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
@@ -84,15 +85,10 @@ impl Sweep {
     }
 }
 
-/// The δ-like coefficient of a scheme's density diffusion, if it has one.
+/// The δ-like coefficient of a scheme's density diffusion, if its model has one
+/// ([`sph_core::Model::strength_mut`]).
 fn diffusion_coefficient(s: &mut SchemeSpec) -> Option<&mut f64> {
-    match s.density_diffusion.as_mut()? {
-        DensityDiffusionSpec::MolteniColagrossi { xi } => Some(xi),
-        DensityDiffusionSpec::Antuono { delta }
-        | DensityDiffusionSpec::Fourtakas { delta }
-        | DensityDiffusionSpec::FourtakasFull { delta } => Some(delta),
-        _ => None,
-    }
+    s.density_diffusion.as_mut()?.strength_mut()
 }
 
 /// The (scene, scheme) of one sweep point, or `None` when the sweep does not apply.

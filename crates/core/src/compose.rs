@@ -1,5 +1,6 @@
 //! Composition of terms: `Option<T>` and tuples of terms are terms.
 
+use crate::context::Context;
 use crate::dim::Dim;
 use crate::state::{Evolved, Rates};
 use crate::term::{EvalMode, Fields, Needs, PairGeom, Shaped, Term, TermClass, TermInfo};
@@ -29,8 +30,8 @@ impl<D: Dim, T: Term<D>> Term<D> for Option<T> {
             t.particle(f, i, acc)
         }
     }
-    fn dt_bound(&self) -> Option<f64> {
-        self.as_ref().and_then(|t| t.dt_bound())
+    fn dt_bound(&self, ctx: &Context) -> Option<f64> {
+        self.as_ref().and_then(|t| t.dt_bound(ctx))
     }
     fn has_flow_bound(&self) -> bool {
         self.as_ref().is_some_and(|t| t.has_flow_bound())
@@ -39,8 +40,8 @@ impl<D: Dim, T: Term<D>> Term<D> for Option<T> {
     fn flow_dt_rate(&self, f: &Fields<'_, D>, g: &PairGeom<D>) -> f64 {
         self.as_ref().map_or(0.0, |t| t.flow_dt_rate(f, g))
     }
-    fn info(&self) -> Vec<TermInfo> {
-        self.as_ref().map_or(Vec::new(), |t| t.info())
+    fn info(&self, ctx: &Context) -> Vec<TermInfo> {
+        self.as_ref().map_or(Vec::new(), |t| t.info(ctx))
     }
     #[inline(always)]
     fn pair_mode(
@@ -139,9 +140,9 @@ macro_rules! tuple_term {
             fn particle(&self, f: &Fields<'_, D>, i: usize, acc: &mut Rates<D>) {
                 $(self.$idx.particle(f, i, acc);)+
             }
-            fn dt_bound(&self) -> Option<f64> {
+            fn dt_bound(&self, ctx: &Context) -> Option<f64> {
                 let mut b = None;
-                $(b = min_bound(b, self.$idx.dt_bound());)+
+                $(b = min_bound(b, self.$idx.dt_bound(ctx));)+
                 b
             }
             fn has_flow_bound(&self) -> bool {
@@ -153,9 +154,9 @@ macro_rules! tuple_term {
                 $(r = r.max(self.$idx.flow_dt_rate(f, g));)+
                 r
             }
-            fn info(&self) -> Vec<TermInfo> {
+            fn info(&self, ctx: &Context) -> Vec<TermInfo> {
                 let mut v = Vec::new();
-                $(v.extend(self.$idx.info());)+
+                $(v.extend(self.$idx.info(ctx));)+
                 v
             }
             #[inline(always)]

@@ -1,19 +1,21 @@
 //! `enum_term!`: an enum of terms that is itself a term.
 
-/// Declares an enum of terms that is itself a term, each method delegating to the
-/// active variant (one predicted `match` per call): how a run-time slot selects one
-/// model of a family.
+/// Declares an enum of terms that is itself a term and a [`crate::Model`], each
+/// method delegating to the active variant (one predicted `match` per call): how
+/// a run-time slot selects one model of a family. Every variant's type
+/// implements [`crate::Model`]; attributes before the name (derives) and before
+/// each variant (serde's) are passed on.
 ///
 /// ```ignore
 /// enum_term!(pub Diffusion { Molteni(MolteniColagrossi), Antuono(Antuono) });
 /// ```
 #[macro_export]
 macro_rules! enum_term {
-    ($(#[$m:meta])* $vis:vis $name:ident { $($(#[$vm:meta])* $var:ident($ty:ty)),+ $(,)? }) => {
+    ($(#[$m:meta])* $vis:vis $name:ident { $($(#[$vm:meta])* $var:ident($(#[$fm:meta])* $ty:ty)),+ $(,)? }) => {
         $(#[$m])*
         #[derive(Copy, Clone, Debug)]
         $vis enum $name {
-            $($(#[$vm])* $var($ty)),+
+            $($(#[$vm])* $var($(#[$fm])* $ty)),+
         }
         impl<D: $crate::Dim> $crate::Term<D> for $name
         where
@@ -39,8 +41,8 @@ macro_rules! enum_term {
             fn particle(&self, f: &$crate::Fields<'_, D>, i: usize, acc: &mut $crate::Rates<D>) {
                 match self { $($name::$var(t) => $crate::Term::<D>::particle(t, f, i, acc)),+ }
             }
-            fn dt_bound(&self) -> Option<f64> {
-                match self { $($name::$var(t) => $crate::Term::<D>::dt_bound(t)),+ }
+            fn dt_bound(&self, ctx: &$crate::Context) -> Option<f64> {
+                match self { $($name::$var(t) => $crate::Term::<D>::dt_bound(t, ctx)),+ }
             }
             fn has_flow_bound(&self) -> bool {
                 match self { $($name::$var(t) => $crate::Term::<D>::has_flow_bound(t)),+ }
@@ -49,8 +51,8 @@ macro_rules! enum_term {
             fn flow_dt_rate(&self, f: &$crate::Fields<'_, D>, g: &$crate::PairGeom<D>) -> f64 {
                 match self { $($name::$var(t) => $crate::Term::<D>::flow_dt_rate(t, f, g)),+ }
             }
-            fn info(&self) -> Vec<$crate::TermInfo> {
-                match self { $($name::$var(t) => $crate::Term::<D>::info(t)),+ }
+            fn info(&self, ctx: &$crate::Context) -> Vec<$crate::TermInfo> {
+                match self { $($name::$var(t) => $crate::Term::<D>::info(t, ctx)),+ }
             }
             #[inline(always)]
             fn pair_mode(&self, mode: $crate::EvalMode, f: &$crate::Fields<'_, D>, g: &$crate::PairGeom<D>, q: &mut $crate::Rates<D>, d: &mut $crate::Rates<D>) {
@@ -68,6 +70,17 @@ macro_rules! enum_term {
             #[inline(always)]
             fn particle_mode(&self, mode: $crate::EvalMode, f: &$crate::Fields<'_, D>, i: usize, q: &mut $crate::Rates<D>, d: &mut $crate::Rates<D>) {
                 match self { $($name::$var(t) => $crate::Term::<D>::particle_mode(t, mode, f, i, q, d)),+ }
+            }
+        }
+        impl $crate::Model for $name {
+            fn check(&self) -> Vec<$crate::ParamError> {
+                match self { $($name::$var(t) => $crate::Model::check(t)),+ }
+            }
+            fn is_on(&self) -> bool {
+                match self { $($name::$var(t) => $crate::Model::is_on(t)),+ }
+            }
+            fn strength_mut(&mut self) -> Option<&mut f64> {
+                match self { $($name::$var(t) => $crate::Model::strength_mut(t)),+ }
             }
         }
     };

@@ -3,18 +3,23 @@
 //! physical and numerical model plugs into the fused pair pass.
 
 mod compose;
+pub mod context;
 pub mod dim;
 mod enum_term;
 pub mod eos;
+pub mod model;
 pub mod rates;
 pub mod rhs;
 pub mod scatter;
 pub mod state;
 pub mod system;
 pub mod term;
+mod term_as;
 
+pub use context::{BoundCoefficients, Context};
 pub use dim::{Dim, Matrix, Vector, D2, D3};
 pub use eos::{Eos, EquationOfState, LinearEos, TaitEos};
+pub use model::{Model, ParamError};
 pub use rates::{RateArray, RateChunk, SharedRates, RATE_CHUNK};
 pub use rhs::{finish_particle, RateOut, RatePair, RhsPass};
 pub use scatter::{finish_scatter, fused_visits, PairScatter, RhsScatter};

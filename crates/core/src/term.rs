@@ -16,6 +16,7 @@
 //!   ([`Term::evolves`]); pressure-evolving (EDAC) and mass-evolving (ALE)
 //!   schemes are ordinary terms.
 
+use crate::context::Context;
 use crate::dim::{Dim, Matrix, Vector};
 use crate::state::{Evolved, Kind, Rates};
 
@@ -201,6 +202,9 @@ pub struct Fields<'a, D: Dim> {
     /// Size of the step being taken (terms whose coefficient depends on the CFL
     /// number read it; 0 before the first step).
     pub dt: f64,
+    /// What every model shares (h, the kernel's support, c0, ρ0, the equation of
+    /// state, Δx, gravity).
+    pub ctx: Context,
 }
 
 impl<'a, D: Dim> Fields<'a, D> {
@@ -408,8 +412,9 @@ pub trait Term<D: Dim>: Send + Sync {
     /// Per-particle part, after all pairs of particle i.
     #[inline(always)]
     fn particle(&self, _f: &Fields<'_, D>, _i: usize, _acc: &mut Rates<D>) {}
-    /// Upper bound on the time step this term imposes, if any.
-    fn dt_bound(&self) -> Option<f64> {
+    /// Upper bound on the time step this term imposes, if any, from its own
+    /// parameters and the shared ones of `ctx`.
+    fn dt_bound(&self, _ctx: &Context) -> Option<f64> {
         None
     }
     /// Whether the term has a time-step bound that follows the fields (a
@@ -427,7 +432,7 @@ pub trait Term<D: Dim>: Send + Sync {
         0.0
     }
     /// Describes the active parts (empty when switched off).
-    fn info(&self) -> Vec<TermInfo>;
+    fn info(&self, ctx: &Context) -> Vec<TermInfo>;
 
     /// Routes the pairwise part to the accumulator `mode` assigns to this term's class.
     #[inline(always)]

@@ -30,19 +30,29 @@
 //! acoustic damper term in weakly-compressible SPH models", J. Comput. Phys. 483
 //! (2023) 112056.
 
-use sph_core::{Dim, Fields, Needs, PairGeom, Rates, Term, TermClass, TermInfo};
+use sph_core::{
+    model, Context, Dim, Fields, Model, Needs, PairGeom, ParamError, Rates, Term, TermClass,
+    TermInfo,
+};
 
-/// α₂ ρ0 c0 h Σ (ċ_j + ċ_i) ∇W V_j / ρ_i.
-#[derive(Copy, Clone, Debug)]
+/// α₂ ρ0 c0 h Σ (ċ_j + ċ_i) ∇W V_j / ρ_i (ρ0, c0 and h from the run's
+/// [`Context`]); a scheme file selects it as `acoustic_damper: (alpha2: 1.0)`.
+#[derive(Copy, Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct AcousticDamper {
     /// Dimensionless coefficient α₂.
     pub alpha2: f64,
-    /// Smoothing length h.
-    pub h: f64,
-    /// Reference sound speed c0.
-    pub c0: f64,
-    /// Reference density ρ0.
-    pub rho0: f64,
+}
+
+impl Model for AcousticDamper {
+    fn check(&self) -> Vec<ParamError> {
+        model::non_negative(self.alpha2, "alpha2", "α₂")
+            .into_iter()
+            .collect()
+    }
+    fn is_on(&self) -> bool {
+        self.alpha2 > 0.0
+    }
 }
 
 /// K_ad of the time-step bound Δt ≤ K_ad h/(α₂ c0).
@@ -61,7 +71,7 @@ impl<D: Dim> Term<D> for AcousticDamper {
         let c = &f.aux.div_u;
         let ci = c[g.i];
         let cj = if f.is_fluid(g.j) { c[g.j] } else { ci };
-        let xi = self.alpha2 * self.rho0 * self.c0 * self.h;
+        let xi = self.alpha2 * f.ctx.rho0 * f.ctx.c0 * f.ctx.h;
         acc.du += g.grad_w * (xi * (ci + cj) * f.vol(g.j) / f.rho[g.i]);
     }
     // Both fluid: ċ_i + ċ_j is symmetric and ∇_jW_ji = −∇_iW_ij.
@@ -75,14 +85,14 @@ impl<D: Dim> Term<D> for AcousticDamper {
         acc_j: &mut Rates<D>,
     ) {
         let c = &f.aux.div_u;
-        let s = self.alpha2 * self.rho0 * self.c0 * self.h * (c[g.i] + c[g.j]);
+        let s = self.alpha2 * f.ctx.rho0 * f.ctx.c0 * f.ctx.h * (c[g.i] + c[g.j]);
         acc_i.du += g.grad_w * (s * f.vol(g.j) / f.rho[g.i]);
         acc_j.du -= g.grad_w * (s * f.vol(g.i) / f.rho[g.j]);
     }
-    fn dt_bound(&self) -> Option<f64> {
-        (self.alpha2 > 0.0).then(|| K_AD * self.h / (self.alpha2 * self.c0))
+    fn dt_bound(&self, ctx: &Context) -> Option<f64> {
+        (self.alpha2 > 0.0).then(|| K_AD * ctx.h / (self.alpha2 * ctx.c0))
     }
-    fn info(&self) -> Vec<TermInfo> {
+    fn info(&self, _ctx: &sph_core::Context) -> Vec<TermInfo> {
         vec![TermInfo::new("acoustic-damper").num("alpha2", self.alpha2)]
     }
 }

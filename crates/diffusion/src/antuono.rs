@@ -14,17 +14,29 @@
 //! Mech. Engrg. 139 (1996) 375–408.
 
 use crate::PairwiseDiffusion;
-use sph_core::{Dim, Fields, Needs, PairGeom, TermInfo, Vector};
+use sph_core::{model, Context, Dim, Fields, Model, Needs, PairGeom, ParamError, TermInfo, Vector};
 
-/// The δ-SPH density diffusion.
-#[derive(Copy, Clone, Debug)]
+/// The δ-SPH density diffusion (h and c0 from the run's [`Context`]); a scheme
+/// file selects it as `Antuono(delta: 0.1)`.
+#[derive(Copy, Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Antuono {
     /// Dimensionless coefficient δ.
     pub delta: f64,
-    /// Smoothing length h.
-    pub h: f64,
-    /// Reference sound speed c0.
-    pub c0: f64,
+}
+
+impl Model for Antuono {
+    fn check(&self) -> Vec<ParamError> {
+        model::non_negative(self.delta, "delta", "δ")
+            .into_iter()
+            .collect()
+    }
+    fn is_on(&self) -> bool {
+        self.delta > 0.0
+    }
+    fn strength_mut(&mut self) -> Option<&mut f64> {
+        Some(&mut self.delta)
+    }
 }
 
 /// ψ_ji = (q_j − q_i) − ½ (∇q_j + ∇q_i) · (r_j − r_i) for a field q with gradients
@@ -37,24 +49,21 @@ pub fn corrected_jump<D: Dim>(q: &[f64], grad: &[D::V], g: &PairGeom<D>) -> f64 
 }
 
 impl<D: Dim> PairwiseDiffusion<D> for Antuono {
-    fn h(&self) -> f64 {
-        self.h
-    }
     fn needs(&self) -> Needs {
         Needs::GRAD_RHO
     }
     #[inline(always)]
-    fn coefficient(&self, _f: &Fields<'_, D>, _g: &PairGeom<D>) -> f64 {
-        self.delta * self.h * self.c0
+    fn coefficient(&self, f: &Fields<'_, D>, _g: &PairGeom<D>) -> f64 {
+        self.delta * f.ctx.h * f.ctx.c0
     }
     #[inline(always)]
     fn psi(&self, f: &Fields<'_, D>, g: &PairGeom<D>) -> f64 {
         corrected_jump::<D>(f.rho, &f.aux.grad_rho, g)
     }
-    fn dt_bound(&self) -> Option<f64> {
-        crate::delta_bound(self.delta, self.h, self.c0)
+    fn dt_bound(&self, ctx: &Context) -> Option<f64> {
+        crate::delta_bound(self.delta, ctx.h, ctx.c0)
     }
-    fn info(&self) -> TermInfo {
+    fn info(&self, _ctx: &sph_core::Context) -> TermInfo {
         TermInfo::new("antuono").num("delta", self.delta)
     }
 }

@@ -11,7 +11,10 @@
 //! solved by means of SPH schemes with numerical diffusive terms", Comput. Phys.
 //! Commun. 181 (2010) 532–549.
 
-use sph_core::{Dim, Fields, PairGeom, Rates, Term, TermClass, TermInfo, Vector};
+use sph_core::{
+    model, Context, Dim, Fields, Model, PairGeom, ParamError, Rates, Term, TermClass, TermInfo,
+    Vector,
+};
 
 /// Contribution of neighbour j to c (ρ0/ρ_i) Σ_j π_ij ∇_iW_ij V_j, the pair form this
 /// viscosity shares with the δ-LES eddy viscosity (c = α h c0 here, K ν_ij there).
@@ -40,19 +43,24 @@ pub fn viscous_pair_both<D: Dim>(
     )
 }
 
-/// α h c0 ρ0 Σ π_ij ∇W V_j / ρ_i.
-#[derive(Copy, Clone, Debug)]
+/// α h c0 ρ0 Σ π_ij ∇W V_j / ρ_i (h, c0, ρ0 and the bound's K_α from the run's
+/// [`Context`]); a scheme file selects it as `delta_sph_viscosity: (alpha: 0.02)`.
+#[derive(Copy, Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct DeltaSphViscosity {
     /// Dimensionless coefficient α.
     pub alpha: f64,
-    /// Smoothing length h.
-    pub h: f64,
-    /// Reference sound speed c0.
-    pub c0: f64,
-    /// Reference density ρ0.
-    pub rho0: f64,
-    /// K_α of the time-step bound.
-    pub k_alpha: f64,
+}
+
+impl Model for DeltaSphViscosity {
+    fn check(&self) -> Vec<ParamError> {
+        model::non_negative(self.alpha, "alpha", "α")
+            .into_iter()
+            .collect()
+    }
+    fn is_on(&self) -> bool {
+        self.alpha > 0.0
+    }
 }
 
 impl<D: Dim> Term<D> for DeltaSphViscosity {
@@ -61,7 +69,7 @@ impl<D: Dim> Term<D> for DeltaSphViscosity {
     }
     #[inline(always)]
     fn pair(&self, f: &Fields<'_, D>, g: &PairGeom<D>, acc: &mut Rates<D>) {
-        acc.du += viscous_pair(f, g, self.alpha * self.h * self.c0, self.rho0);
+        acc.du += viscous_pair(f, g, self.alpha * f.ctx.h * f.ctx.c0, f.ctx.rho0);
     }
     #[inline(always)]
     fn pair_both(
@@ -72,14 +80,14 @@ impl<D: Dim> Term<D> for DeltaSphViscosity {
         acc_i: &mut Rates<D>,
         acc_j: &mut Rates<D>,
     ) {
-        let (a, b) = viscous_pair_both(f, g, self.alpha * self.h * self.c0, self.rho0);
+        let (a, b) = viscous_pair_both(f, g, self.alpha * f.ctx.h * f.ctx.c0, f.ctx.rho0);
         acc_i.du += a;
         acc_j.du += b;
     }
-    fn dt_bound(&self) -> Option<f64> {
-        (self.alpha > 0.0).then(|| self.k_alpha * self.h / (self.alpha * self.c0))
+    fn dt_bound(&self, ctx: &Context) -> Option<f64> {
+        (self.alpha > 0.0).then(|| ctx.bounds.k_alpha * ctx.h / (self.alpha * ctx.c0))
     }
-    fn info(&self) -> Vec<TermInfo> {
+    fn info(&self, _ctx: &sph_core::Context) -> Vec<TermInfo> {
         vec![TermInfo::new("delta-sph-viscosity").num("alpha", self.alpha)]
     }
 }

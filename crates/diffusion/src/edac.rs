@@ -20,15 +20,15 @@
 //! Phys. Rev. E 87 (2013) 013309.
 
 use crate::{PairwiseDiffusion, Target};
-use sph_core::{Dim, Evolved, Fields, PairGeom, Rates, Term, TermInfo};
+use sph_core::{
+    model, Context, Dim, Evolved, Fields, Model, PairGeom, ParamError, Rates, Term, TermInfo,
+};
 use sph_terms::Continuity;
 
-/// −ρ c0² ∇·u in the pressure equation (makes p evolve).
-#[derive(Copy, Clone, Debug)]
-pub struct EdacPressure {
-    /// Reference sound speed c0.
-    pub c0: f64,
-}
+/// −ρ c0² ∇·u in the pressure equation (makes p evolve; c0 from the run's
+/// [`Context`]).
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
+pub struct EdacPressure;
 
 impl<D: Dim> Term<D> for EdacPressure {
     fn evolves(&self) -> Evolved {
@@ -42,7 +42,7 @@ impl<D: Dim> Term<D> for EdacPressure {
         // c0² times the continuity rate −ρ_i (u_j − u_i)·∇W V_j.
         let mut r = Rates::<D>::default();
         Term::<D>::pair(&Continuity, f, g, &mut r);
-        acc.dp += self.c0 * self.c0 * r.drho;
+        acc.dp += f.ctx.c0 * f.ctx.c0 * r.drho;
     }
     #[inline(always)]
     fn pair_both(
@@ -55,55 +55,63 @@ impl<D: Dim> Term<D> for EdacPressure {
     ) {
         let (mut ri, mut rj) = (Rates::<D>::default(), Rates::<D>::default());
         Term::<D>::pair_both(&Continuity, f, g, gs, &mut ri, &mut rj);
-        acc_i.dp += self.c0 * self.c0 * ri.drho;
-        acc_j.dp += self.c0 * self.c0 * rj.drho;
+        acc_i.dp += f.ctx.c0 * f.ctx.c0 * ri.drho;
+        acc_j.dp += f.ctx.c0 * f.ctx.c0 * rj.drho;
     }
-    fn info(&self) -> Vec<TermInfo> {
+    fn info(&self, _ctx: &sph_core::Context) -> Vec<TermInfo> {
         vec![TermInfo::new("edac-pressure")]
     }
 }
 
-/// ν_e ∇²p in the pressure equation.
-#[derive(Copy, Clone, Debug)]
+/// ν_e ∇²p in the pressure equation (h and c0 from the run's [`Context`]).
+#[derive(Copy, Clone, Debug, PartialEq)]
 pub struct EdacDamping {
     /// Dimensionless α of ν_e = α h c0 / 8.
     pub alpha: f64,
-    /// Smoothing length h.
-    pub h: f64,
-    /// Reference sound speed c0.
-    pub c0: f64,
 }
 
 impl<D: Dim> PairwiseDiffusion<D> for EdacDamping {
     const TARGET: Target = Target::Pressure;
-    fn h(&self) -> f64 {
-        self.h
-    }
     fn with_walls(&self) -> bool {
         true
     }
     #[inline(always)]
-    fn coefficient(&self, _f: &Fields<'_, D>, _g: &PairGeom<D>) -> f64 {
-        self.alpha * self.h * self.c0 / 8.0
+    fn coefficient(&self, f: &Fields<'_, D>, _g: &PairGeom<D>) -> f64 {
+        self.alpha * f.ctx.h * f.ctx.c0 / 8.0
     }
     #[inline(always)]
     fn psi(&self, f: &Fields<'_, D>, g: &PairGeom<D>) -> f64 {
         f.p[g.j] - f.p[g.i]
     }
-    fn dt_bound(&self) -> Option<f64> {
-        crate::delta_bound(self.alpha / 8.0, self.h, self.c0)
+    fn dt_bound(&self, ctx: &Context) -> Option<f64> {
+        crate::delta_bound(self.alpha / 8.0, ctx.h, ctx.c0)
     }
-    fn info(&self) -> TermInfo {
+    fn info(&self, _ctx: &sph_core::Context) -> TermInfo {
         TermInfo::new("edac").num("alpha", self.alpha)
     }
 }
 
 crate::pairwise_diffusion_term!(EdacDamping);
 
-/// The EDAC pressure equation: compression and damping.
-pub type Edac = (EdacPressure, EdacDamping);
+/// The EDAC pressure equation, compression and damping: the terms
+/// ([`EdacPressure`], [`EdacDamping`]); a scheme file selects it as
+/// `Edac(alpha: 0.5)`.
+#[derive(Copy, Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Edac {
+    /// Dimensionless α of ν_e = α h c0 / 8 (0.5 in the paper).
+    pub alpha: f64,
+}
 
-/// The EDAC pair of terms for α, h and c0.
-pub fn edac(alpha: f64, h: f64, c0: f64) -> Edac {
-    (EdacPressure { c0 }, EdacDamping { alpha, h, c0 })
+sph_core::term_as!(Edac, |m| (EdacPressure, EdacDamping { alpha: m.alpha }));
+
+impl Model for Edac {
+    fn check(&self) -> Vec<ParamError> {
+        model::non_negative(self.alpha, "alpha", "α")
+            .into_iter()
+            .collect()
+    }
+    fn is_on(&self) -> bool {
+        self.alpha > 0.0
+    }
 }

@@ -21,23 +21,34 @@
 
 use crate::antuono::corrected_jump;
 use crate::PairwiseDiffusion;
-use sph_core::{Dim, Fields, Needs, PairGeom, TermInfo};
+use sph_core::{model, Context, Dim, Fields, Model, Needs, PairGeom, ParamError, TermInfo};
 
-/// The Fatehi & Manzari filter.
-#[derive(Copy, Clone, Debug)]
+/// The Fatehi & Manzari filter (h and c0 of its bound from the run's
+/// [`Context`]); a scheme file selects it as `FatehiManzari(beta: 1.0)`.
+#[derive(Copy, Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct FatehiManzari {
-    /// Scale β of the Δt ∇²p filter (1 in the paper).
+    /// Scale β of the Δt ∇²p filter (default 1, as in the paper).
+    #[serde(default = "one")]
     pub beta: f64,
-    /// Smoothing length h.
-    pub h: f64,
-    /// Reference sound speed c0.
-    pub c0: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+impl Model for FatehiManzari {
+    fn check(&self) -> Vec<ParamError> {
+        model::non_negative(self.beta, "beta", "β")
+            .into_iter()
+            .collect()
+    }
+    fn is_on(&self) -> bool {
+        self.beta > 0.0
+    }
 }
 
 impl<D: Dim> PairwiseDiffusion<D> for FatehiManzari {
-    fn h(&self) -> f64 {
-        self.h
-    }
     fn needs(&self) -> Needs {
         Needs::GRAD_P
     }
@@ -49,10 +60,10 @@ impl<D: Dim> PairwiseDiffusion<D> for FatehiManzari {
     fn psi(&self, f: &Fields<'_, D>, g: &PairGeom<D>) -> f64 {
         corrected_jump::<D>(f.p, &f.aux.grad_p, g)
     }
-    fn dt_bound(&self) -> Option<f64> {
-        (self.beta > 0.0).then(|| (0.44 / self.beta).sqrt() * self.h / self.c0)
+    fn dt_bound(&self, ctx: &Context) -> Option<f64> {
+        (self.beta > 0.0).then(|| (0.44 / self.beta).sqrt() * ctx.h / ctx.c0)
     }
-    fn info(&self) -> TermInfo {
+    fn info(&self, _ctx: &sph_core::Context) -> TermInfo {
         TermInfo::new("fatehi-manzari").num("beta", self.beta)
     }
 }

@@ -14,18 +14,14 @@
 //! scheme for free surface flows", Comput. Fluids 38 (2009) 1203–1217.
 
 use crate::PairwiseDiffusion;
-use sph_core::{Dim, Fields, PairGeom, TermInfo};
+use sph_core::{Context, Dim, Fields, Model, PairGeom, TermInfo};
 
-/// The Ferrari et al. upwind density flux.
-#[derive(Copy, Clone, Debug)]
-pub struct Ferrari {
-    /// Smoothing length h.
-    pub h: f64,
-    /// Reference sound speed c0.
-    pub c0: f64,
-    /// Kernel support radius R.
-    pub radius: f64,
-}
+/// The Ferrari et al. upwind density flux: no parameter (h, c0 and the support
+/// R from the run's [`Context`]); a scheme file selects it as `Ferrari`.
+#[derive(Copy, Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Ferrari;
+
+impl Model for Ferrari {}
 
 /// Riemann-solver coefficient c_ij |r_ij| / 2 with c_ij = max(c_i, c_j): shared
 /// by the Ferrari and Green terms.
@@ -35,14 +31,11 @@ pub fn upwind_coefficient<D: Dim>(f: &Fields<'_, D>, g: &PairGeom<D>) -> f64 {
 }
 
 /// Δt_δ of a coefficient K_ij ≤ c0 R / 2.
-pub fn upwind_bound(h: f64, c0: f64, radius: f64) -> Option<f64> {
-    crate::delta_bound(radius / (2.0 * h), h, c0)
+pub fn upwind_bound(ctx: &Context) -> Option<f64> {
+    crate::delta_bound(ctx.radius / (2.0 * ctx.h), ctx.h, ctx.c0)
 }
 
 impl<D: Dim> PairwiseDiffusion<D> for Ferrari {
-    fn h(&self) -> f64 {
-        self.h
-    }
     #[inline(always)]
     fn coefficient(&self, f: &Fields<'_, D>, g: &PairGeom<D>) -> f64 {
         upwind_coefficient(f, g)
@@ -51,10 +44,10 @@ impl<D: Dim> PairwiseDiffusion<D> for Ferrari {
     fn psi(&self, f: &Fields<'_, D>, g: &PairGeom<D>) -> f64 {
         f.rho[g.j] - f.rho[g.i]
     }
-    fn dt_bound(&self) -> Option<f64> {
-        upwind_bound(self.h, self.c0, self.radius)
+    fn dt_bound(&self, ctx: &Context) -> Option<f64> {
+        upwind_bound(ctx)
     }
-    fn info(&self) -> TermInfo {
+    fn info(&self, _ctx: &sph_core::Context) -> TermInfo {
         TermInfo::new("ferrari")
     }
 }

@@ -21,61 +21,76 @@
 //! smoothed particle hydrodynamics (SPH) models", Comput. Fluids 190 (2019) 346–361.
 
 use crate::PairwiseDiffusion;
-use sph_core::{Dim, Eos, EquationOfState, Fields, PairGeom, TermInfo, Vector};
+use sph_core::{
+    model, Context, Dim, Eos, EquationOfState, Fields, Model, PairGeom, ParamError, TermInfo,
+    Vector,
+};
 
-/// Molteni–Colagrossi diffusion of the dynamic density.
-#[derive(Copy, Clone, Debug)]
+/// Molteni–Colagrossi diffusion of the dynamic density (h, c0, gravity and the
+/// equation of state from the run's [`Context`]); a scheme file selects it as
+/// `Fourtakas(delta: 0.1)`, the full variant as `FourtakasFull(delta: 0.1)`.
+#[derive(Copy, Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Fourtakas {
     /// Dimensionless coefficient δ.
     pub delta: f64,
-    /// Smoothing length h.
-    pub h: f64,
-    /// Reference sound speed c0.
-    pub c0: f64,
-    /// Gravity (entries beyond the dimension ignored).
-    pub g: [f64; 3],
-    /// Equation of state (inverse law for ρ^H).
-    pub eos: Eos,
-    /// Whether wall neighbours take part (the "full" variant).
+    /// Whether wall neighbours take part (the "full" variant; in a scheme file,
+    /// the variant's name says it).
+    #[serde(skip)]
     pub full: bool,
 }
 
-impl Fourtakas {
-    /// ρ^H_ji for the hydrostatic pressure jump p^H_ji.
-    #[inline(always)]
-    fn hydrostatic_jump(&self, p_h: f64) -> f64 {
-        match self.eos {
-            Eos::Linear(_) => p_h / (self.c0 * self.c0),
-            Eos::Tait(_) => 0.5 * (self.eos.density(p_h) - self.eos.density(-p_h)),
-        }
+/// Reads `(delta: …)` as the full variant (`FourtakasFull` of a scheme file).
+pub fn fourtakas_full<'de, De: serde::Deserializer<'de>>(d: De) -> Result<Fourtakas, De::Error> {
+    let m = <Fourtakas as serde::Deserialize>::deserialize(d)?;
+    Ok(Fourtakas { full: true, ..m })
+}
+
+impl Model for Fourtakas {
+    fn check(&self) -> Vec<ParamError> {
+        model::non_negative(self.delta, "delta", "δ")
+            .into_iter()
+            .collect()
+    }
+    fn is_on(&self) -> bool {
+        self.delta > 0.0
+    }
+    fn strength_mut(&mut self) -> Option<&mut f64> {
+        Some(&mut self.delta)
+    }
+}
+
+/// ρ^H_ji for the hydrostatic pressure jump p^H_ji.
+#[inline(always)]
+fn hydrostatic_jump(ctx: &Context, p_h: f64) -> f64 {
+    match ctx.eos {
+        Eos::Linear(_) => p_h / (ctx.c0 * ctx.c0),
+        Eos::Tait(_) => 0.5 * (ctx.eos.density(p_h) - ctx.eos.density(-p_h)),
     }
 }
 
 impl<D: Dim> PairwiseDiffusion<D> for Fourtakas {
-    fn h(&self) -> f64 {
-        self.h
-    }
     fn with_walls(&self) -> bool {
         self.full
     }
     #[inline(always)]
-    fn coefficient(&self, _f: &Fields<'_, D>, _g: &PairGeom<D>) -> f64 {
-        self.delta * self.h * self.c0
+    fn coefficient(&self, f: &Fields<'_, D>, _g: &PairGeom<D>) -> f64 {
+        self.delta * f.ctx.h * f.ctx.c0
     }
     #[inline(always)]
     fn psi(&self, f: &Fields<'_, D>, g: &PairGeom<D>) -> f64 {
         // g · (x_j − x_i) = −g · r_ij.
         let mut g_dot = 0.0;
         for k in 0..D::N {
-            g_dot -= self.g[k] * g.r_ij.get(k);
+            g_dot -= f.ctx.gravity[k] * g.r_ij.get(k);
         }
-        let p_h = self.eos.rho0() * g_dot;
-        (f.rho[g.j] - f.rho[g.i]) - self.hydrostatic_jump(p_h)
+        let p_h = f.ctx.rho0 * g_dot;
+        (f.rho[g.j] - f.rho[g.i]) - hydrostatic_jump(&f.ctx, p_h)
     }
-    fn dt_bound(&self) -> Option<f64> {
-        crate::delta_bound(self.delta, self.h, self.c0)
+    fn dt_bound(&self, ctx: &Context) -> Option<f64> {
+        crate::delta_bound(self.delta, ctx.h, ctx.c0)
     }
-    fn info(&self) -> TermInfo {
+    fn info(&self, _ctx: &sph_core::Context) -> TermInfo {
         TermInfo::new(if self.full {
             "fourtakas-full"
         } else {

@@ -22,25 +22,21 @@
 //! Comput. Fluids 179 (2019) 632–644.
 
 use crate::{Limiter, PairwiseDiffusion};
-use sph_core::{Dim, Fields, Needs, PairGeom, TermInfo, Vector};
+use sph_core::{Context, Dim, Fields, Model, Needs, PairGeom, TermInfo, Vector};
 
-/// The Riemann-solver reading of δ-SPH.
-#[derive(Copy, Clone, Debug)]
+/// The Riemann-solver reading of δ-SPH (h, c0 and the support R from the run's
+/// [`Context`]); a scheme file selects it as `Green(limiter: VanAlbada)`.
+#[derive(Copy, Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Green {
-    /// Slope limiter of the reconstruction.
+    /// Slope limiter of the reconstruction (default van Albada).
+    #[serde(default)]
     pub limiter: Limiter,
-    /// Smoothing length h.
-    pub h: f64,
-    /// Reference sound speed c0.
-    pub c0: f64,
-    /// Kernel support radius R.
-    pub radius: f64,
 }
 
+impl Model for Green {}
+
 impl<D: Dim> PairwiseDiffusion<D> for Green {
-    fn h(&self) -> f64 {
-        self.h
-    }
     fn needs(&self) -> Needs {
         Needs::GRAD_RHO
     }
@@ -56,10 +52,10 @@ impl<D: Dim> PairwiseDiffusion<D> for Green {
         let slope = -0.5 * (gr[g.i] + gr[g.j]).dot(g.r_ij);
         jump - self.limiter.limited(slope, jump)
     }
-    fn dt_bound(&self) -> Option<f64> {
-        crate::ferrari::upwind_bound(self.h, self.c0, self.radius)
+    fn dt_bound(&self, ctx: &Context) -> Option<f64> {
+        crate::ferrari::upwind_bound(ctx)
     }
-    fn info(&self) -> TermInfo {
+    fn info(&self, _ctx: &sph_core::Context) -> TermInfo {
         TermInfo::new("green").text("limiter", self.limiter.name())
     }
 }

@@ -29,10 +29,10 @@ mod xsph;
 pub use acoustic_damper::{AcousticDamper, K_AD};
 pub use antuono::{corrected_jump, Antuono};
 pub use delta_sph_viscosity::{viscous_pair, viscous_pair_both, DeltaSphViscosity};
-pub use edac::{edac, Edac, EdacDamping, EdacPressure};
+pub use edac::{Edac, EdacDamping, EdacPressure};
 pub use fatehi_manzari::FatehiManzari;
 pub use ferrari::Ferrari;
-pub use fourtakas::Fourtakas;
+pub use fourtakas::{fourtakas_full, Fourtakas};
 pub use green::Green;
 pub use limiter::Limiter;
 pub use mls::{Mls, MlsAcc};
@@ -46,21 +46,43 @@ pub fn delta_bound(delta: f64, h: f64, c0: f64) -> Option<f64> {
     (delta > 0.0).then(|| 0.44 / delta * h / c0)
 }
 
-/// Density re-initialisation filters, applied every N steps.
-#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+/// Density re-initialisation filters, applied every `every` steps; a scheme file
+/// selects one as `density_filter: Shepard(every: 30)`.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum DensityFilter {
     /// Zeroth order: [`Shepard`].
-    Shepard,
+    Shepard {
+        /// Steps between filters.
+        every: usize,
+    },
     /// First order: [`Mls`].
-    Mls,
+    Mls {
+        /// Steps between filters.
+        every: usize,
+    },
 }
 
 impl DensityFilter {
     /// Kebab-case name.
     pub fn name(self) -> &'static str {
         match self {
-            DensityFilter::Shepard => "shepard",
-            DensityFilter::Mls => "mls",
+            DensityFilter::Shepard { .. } => "shepard",
+            DensityFilter::Mls { .. } => "mls",
         }
+    }
+    /// Steps between filters.
+    pub fn every(self) -> usize {
+        match self {
+            DensityFilter::Shepard { every } | DensityFilter::Mls { every } => every,
+        }
+    }
+}
+
+impl sph_core::Model for DensityFilter {
+    fn check(&self) -> Vec<sph_core::ParamError> {
+        (self.every() < 1)
+            .then(|| sph_core::ParamError::new("every", "expected a period of at least 1 step"))
+            .into_iter()
+            .collect()
     }
 }

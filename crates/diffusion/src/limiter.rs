@@ -9,11 +9,11 @@
 //! (1982) 76–84; B. van Leer, J. Comput. Phys. 14 (1974) 361–370; P.L. Roe, Annu.
 //! Rev. Fluid Mech. 18 (1986) 337–365 (minmod).
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 /// A slope limiter.
 /// Written in RON as `Unlimited`, `VanAlbada`, `VanLeer` or `MinMod`.
-#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Deserialize)]
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Limiter {
     /// φ = 1: the unlimited reconstruction.
     Unlimited,

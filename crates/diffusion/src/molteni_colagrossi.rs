@@ -11,35 +11,44 @@
 //! 180 (2009) 861–872.
 
 use crate::PairwiseDiffusion;
-use sph_core::{Dim, Fields, PairGeom, TermInfo};
+use sph_core::{model, Context, Dim, Fields, Model, PairGeom, ParamError, TermInfo};
 
-/// ξ h c0 Δρ in the continuity equation.
-#[derive(Copy, Clone, Debug)]
+/// ξ h c0 Δρ in the continuity equation (h and c0 from the run's
+/// [`Context`]); a scheme file selects it as `MolteniColagrossi(xi: 0.1)`.
+#[derive(Copy, Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct MolteniColagrossi {
     /// Dimensionless coefficient ξ.
     pub xi: f64,
-    /// Smoothing length h.
-    pub h: f64,
-    /// Reference sound speed c0.
-    pub c0: f64,
+}
+
+impl Model for MolteniColagrossi {
+    fn check(&self) -> Vec<ParamError> {
+        model::non_negative(self.xi, "xi", "ξ")
+            .into_iter()
+            .collect()
+    }
+    fn is_on(&self) -> bool {
+        self.xi > 0.0
+    }
+    fn strength_mut(&mut self) -> Option<&mut f64> {
+        Some(&mut self.xi)
+    }
 }
 
 impl<D: Dim> PairwiseDiffusion<D> for MolteniColagrossi {
-    fn h(&self) -> f64 {
-        self.h
-    }
     #[inline(always)]
-    fn coefficient(&self, _f: &Fields<'_, D>, _g: &PairGeom<D>) -> f64 {
-        self.xi * self.h * self.c0
+    fn coefficient(&self, f: &Fields<'_, D>, _g: &PairGeom<D>) -> f64 {
+        self.xi * f.ctx.h * f.ctx.c0
     }
     #[inline(always)]
     fn psi(&self, f: &Fields<'_, D>, g: &PairGeom<D>) -> f64 {
         f.rho[g.j] - f.rho[g.i]
     }
-    fn dt_bound(&self) -> Option<f64> {
-        crate::delta_bound(self.xi, self.h, self.c0)
+    fn dt_bound(&self, ctx: &Context) -> Option<f64> {
+        crate::delta_bound(self.xi, ctx.h, ctx.c0)
     }
-    fn info(&self) -> TermInfo {
+    fn info(&self, _ctx: &sph_core::Context) -> TermInfo {
         TermInfo::new("molteni-colagrossi").num("xi", self.xi)
     }
 }

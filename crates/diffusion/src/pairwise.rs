@@ -14,7 +14,7 @@
 //! [`sph_core::Term`] of class `Diffusive`, so that the pair arithmetic, the
 //! fluid/wall selection and the routing to ρ or p exist once.
 
-use sph_core::{Dim, Fields, Needs, PairGeom, TermInfo, Vector};
+use sph_core::{Context, Dim, Fields, Needs, PairGeom, TermInfo, Vector};
 
 /// The field a diffusion term changes.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -29,8 +29,6 @@ pub enum Target {
 pub trait PairwiseDiffusion<D: Dim>: Copy + Send + Sync {
     /// The field the term changes.
     const TARGET: Target = Target::Density;
-    /// Smoothing length (for η²).
-    fn h(&self) -> f64;
     /// Whether wall neighbours take part (default: fluid neighbours only).
     fn with_walls(&self) -> bool {
         false
@@ -43,8 +41,9 @@ pub trait PairwiseDiffusion<D: Dim>: Copy + Send + Sync {
     fn coefficient(&self, f: &Fields<'_, D>, g: &PairGeom<D>) -> f64;
     /// The difference ψ_ji (antisymmetric in i, j).
     fn psi(&self, f: &Fields<'_, D>, g: &PairGeom<D>) -> f64;
-    /// The diffusive time-step bound.
-    fn dt_bound(&self) -> Option<f64>;
+    /// The diffusive time-step bound, from the model's parameters and the shared
+    /// ones.
+    fn dt_bound(&self, ctx: &Context) -> Option<f64>;
     /// Whether the coefficient follows the flow and bounds the step through
     /// [`PairwiseDiffusion::flow_dt_rate`].
     fn has_flow_bound(&self) -> bool {
@@ -56,7 +55,7 @@ pub trait PairwiseDiffusion<D: Dim>: Copy + Send + Sync {
         0.0
     }
     /// Name and parameters.
-    fn info(&self) -> TermInfo;
+    fn info(&self, ctx: &Context) -> TermInfo;
 }
 
 /// Contribution of neighbour j to D_i (zero for a wall neighbour unless the model
@@ -70,14 +69,14 @@ pub fn pair_rate<D: Dim, M: PairwiseDiffusion<D>>(
     if !m.with_walls() && !f.is_fluid(g.j) {
         return 0.0;
     }
-    2.0 * m.coefficient(f, g) * m.psi(f, g) * laplacian_factor(m, g) * f.vol(g.j)
+    2.0 * m.coefficient(f, g) * m.psi(f, g) * laplacian_factor(f, g) * f.vol(g.j)
 }
 
 /// (r_ji · ∇_iW_ij) / (|r_ji|² + η²), the same from both sides of the pair.
 #[inline(always)]
-fn laplacian_factor<D: Dim, M: PairwiseDiffusion<D>>(m: &M, g: &PairGeom<D>) -> f64 {
+fn laplacian_factor<D: Dim>(f: &Fields<'_, D>, g: &PairGeom<D>) -> f64 {
     // r_ji · ∇_iW_ij = −r_ij · ∇_iW_ij.
-    -g.r_ij.dot(g.grad_w) / (g.r2 + sph_core::term::eta2(m.h()))
+    -g.r_ij.dot(g.grad_w) / (g.r2 + sph_core::term::eta2(f.ctx.h))
 }
 
 /// Contributions of a fluid–fluid pair to D_i and D_j: K_ij, the Laplacian
@@ -90,7 +89,7 @@ pub fn pair_rates<D: Dim, M: PairwiseDiffusion<D>>(
     f: &Fields<'_, D>,
     g: &PairGeom<D>,
 ) -> (f64, f64) {
-    let k = 2.0 * m.coefficient(f, g) * laplacian_factor(m, g);
+    let k = 2.0 * m.coefficient(f, g) * laplacian_factor(f, g);
     let psi = m.psi(f, g);
     (k * psi * f.vol(g.j), k * -psi * f.vol(g.i))
 }
@@ -152,8 +151,8 @@ macro_rules! pairwise_diffusion_term {
                     }
                 }
             }
-            fn dt_bound(&self) -> Option<f64> {
-                <$t as $crate::PairwiseDiffusion<D>>::dt_bound(self)
+            fn dt_bound(&self, ctx: &sph_core::Context) -> Option<f64> {
+                <$t as $crate::PairwiseDiffusion<D>>::dt_bound(self, ctx)
             }
             fn has_flow_bound(&self) -> bool {
                 <$t as $crate::PairwiseDiffusion<D>>::has_flow_bound(self)
@@ -166,8 +165,8 @@ macro_rules! pairwise_diffusion_term {
                 }
                 <$t as $crate::PairwiseDiffusion<D>>::flow_dt_rate(self, f, g)
             }
-            fn info(&self) -> Vec<sph_core::TermInfo> {
-                vec![<$t as $crate::PairwiseDiffusion<D>>::info(self)]
+            fn info(&self, ctx: &sph_core::Context) -> Vec<sph_core::TermInfo> {
+                vec![<$t as $crate::PairwiseDiffusion<D>>::info(self, ctx)]
             }
         }
     };

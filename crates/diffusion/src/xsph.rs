@@ -10,13 +10,28 @@
 //! Reference: J.J. Monaghan, "On the problem of penetration in particle methods",
 //! J. Comput. Phys. 82 (1989) 1–15.
 
-use sph_core::{Dim, Fields, PairGeom, Rates, Term, TermInfo};
+use sph_core::{Dim, Fields, Model, PairGeom, ParamError, Rates, Term, TermInfo};
 
-/// ε Σ m_j/ρ̄_ij (u_j − u_i) W_ij added to dx/dt.
-#[derive(Copy, Clone, Debug)]
+/// ε Σ m_j/ρ̄_ij (u_j − u_i) W_ij added to dx/dt; a scheme file selects it as
+/// `xsph: (epsilon: 0.5)`.
+#[derive(Copy, Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Xsph {
     /// ε.
     pub epsilon: f64,
+}
+
+impl Model for Xsph {
+    fn check(&self) -> Vec<ParamError> {
+        let e = self.epsilon;
+        (!(0.0..=1.0).contains(&e))
+            .then(|| ParamError::new("epsilon", format!("expected 0 ≤ ε ≤ 1, found {e}")))
+            .into_iter()
+            .collect()
+    }
+    fn is_on(&self) -> bool {
+        self.epsilon > 0.0
+    }
 }
 
 impl<D: Dim> Term<D> for Xsph {
@@ -43,7 +58,7 @@ impl<D: Dim> Term<D> for Xsph {
         acc_i.dx += d * f.m[g.j];
         acc_j.dx -= d * f.m[g.i];
     }
-    fn info(&self) -> Vec<TermInfo> {
+    fn info(&self, _ctx: &sph_core::Context) -> Vec<TermInfo> {
         vec![TermInfo::new("xsph").num("epsilon", self.epsilon)]
     }
 }

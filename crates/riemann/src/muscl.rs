@@ -15,13 +15,13 @@
 //! particle weighted methods and smooth particle hydrodynamics", Math. Models
 //! Methods Appl. Sci. 9 (1999) 161–209.
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use sph_diffusion::Limiter;
 
 /// How the interface states are obtained.
 /// Written in RON as `FirstOrder` or `Muscl(VanLeer)` (any limiter of
 /// `sph_diffusion::Limiter`: `MinMod`, `VanLeer`, `VanAlbada`, `Unlimited`).
-#[derive(Copy, Clone, Debug, PartialEq, Eq, Deserialize)]
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Reconstruction {
     /// The particle values (Vila 1999; Parshikov et al. 2000).
     FirstOrder,

@@ -37,21 +37,36 @@
 
 use crate::muscl::Reconstruction;
 use crate::pvrs::{pvrs, Side};
-use sph_core::{Dim, Fields, Matrix, Needs, PairGeom, Rates, Term, TermClass, TermInfo, Vector};
+use sph_core::{
+    Context, Dim, Fields, Matrix, Model, Needs, PairGeom, ParamError, Rates, Term, TermClass,
+    TermInfo, Vector,
+};
 
-/// The Θ^ρ and Θ^u fluxes.
-#[derive(Copy, Clone, Debug)]
+/// The Θ^ρ and Θ^u fluxes (the bound's h, c0 and support R from the run's
+/// [`Context`]); a scheme file selects them as
+/// `riemann: (reconstruction: Muscl(VanLeer), low_dissipation: 3.0)`.
+#[derive(Copy, Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RiemannSph {
-    /// Interface states: first order or MUSCL with a limiter.
+    /// Interface states: `FirstOrder` or `Muscl(limiter)` (default `Muscl(VanLeer)`).
+    #[serde(default)]
     pub reconstruction: Reconstruction,
-    /// η of the low-dissipation limiter of Zhang et al. (off when `None`).
+    /// η of the low-dissipation limiter of Zhang, Hu & Adams 2017 (3 in the
+    /// paper; off when absent).
+    #[serde(default)]
     pub low_dissipation: Option<f64>,
-    /// Smoothing length h.
-    pub h: f64,
-    /// Reference sound speed c0.
-    pub c0: f64,
-    /// Kernel support radius R.
-    pub radius: f64,
+}
+
+impl Model for RiemannSph {
+    fn check(&self) -> Vec<ParamError> {
+        match self.low_dissipation {
+            Some(eta) if !(eta > 0.0 && eta.is_finite()) => vec![ParamError::new(
+                "low_dissipation",
+                format!("expected η > 0, found {eta}"),
+            )],
+            _ => Vec::new(),
+        }
+    }
 }
 
 /// The pair's Riemann solution and the particle values it is compared with.
@@ -146,10 +161,10 @@ impl<D: Dim> Term<D> for RiemannSph {
         acc_i.du += g.grad_w * (-flux.dp * f.vol(j) / f.rho[i]);
         acc_j.du += g.grad_w * (flux.dp * f.vol(i) / f.rho[j]);
     }
-    fn dt_bound(&self) -> Option<f64> {
-        sph_diffusion::delta_bound(self.radius / (2.0 * self.h), self.h, self.c0)
+    fn dt_bound(&self, ctx: &Context) -> Option<f64> {
+        sph_diffusion::delta_bound(ctx.radius / (2.0 * ctx.h), ctx.h, ctx.c0)
     }
-    fn info(&self) -> Vec<TermInfo> {
+    fn info(&self, _ctx: &sph_core::Context) -> Vec<TermInfo> {
         let mut t =
             TermInfo::new("riemann-pvrs").text("reconstruction", self.reconstruction.name());
         if let Reconstruction::Muscl(l) = self.reconstruction {

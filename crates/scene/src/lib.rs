@@ -8,11 +8,13 @@
 //! 3. [`validate`] checks physical sense (positive Δx and density, h/Δx inside
 //!    the kernel's range, fluid present and inside the domain, ...).
 
+mod families;
 pub mod ron_index;
 mod scene;
 mod scheme;
 mod validate;
 
+pub use families::{DensityDiffusion, NumericalViscosity};
 pub use scene::*;
 pub use scheme::*;
 pub use validate::{validate, wall_layers};
@@ -118,7 +120,15 @@ fn apply_overrides(
 }
 
 fn deserialize<T: for<'a> serde::Deserialize<'a>>(src: &Source) -> Result<T, ConfigError> {
-    let opts = ron::Options::default().with_default_extension(Extensions::IMPLICIT_SOME);
+    deserialize_with(src, Extensions::IMPLICIT_SOME)
+}
+
+/// Deserialises with the RON extensions `ext`.
+fn deserialize_with<T: for<'a> serde::Deserialize<'a>>(
+    src: &Source,
+    ext: Extensions,
+) -> Result<T, ConfigError> {
+    let opts = ron::Options::default().with_default_extension(ext);
     opts.from_str::<T>(&src.text).map_err(|e| {
         let field = match &e.code {
             ron::Error::MissingStructField { field, .. } => field.to_string(),
@@ -174,5 +184,8 @@ pub fn parse_scheme(
         })
         .collect();
     let src = Source::new(file, apply_overrides(file, text, &own)?);
-    Ok((deserialize(&src)?, src))
+    // A model family is an enum of the model types themselves: the variant's
+    // parentheses hold the model's fields (`Antuono(delta: 0.1)`).
+    let ext = Extensions::IMPLICIT_SOME | Extensions::UNWRAP_VARIANT_NEWTYPES;
+    Ok((deserialize_with(&src, ext)?, src))
 }

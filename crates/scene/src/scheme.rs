@@ -1,9 +1,14 @@
 //! Scheme presets: the numerical model, separate from the scene.
 
-use serde::Deserialize;
+use crate::families::DensityDiffusion;
+use serde::{Deserialize, Serialize};
+use sph_core::{Model, ParamError};
+use sph_diffusion::{AcousticDamper, DeltaSphViscosity, DensityFilter, Xsph};
 use sph_integrators::IntegratorKind;
 use sph_kernels::KernelKind;
-use sph_terms::PressureForm;
+use sph_riemann::RiemannSph;
+use sph_shifting::LesViscosity;
+use sph_terms::{ArtificialViscosity, PressureForm};
 
 fn default_k_a() -> f64 {
     0.25
@@ -13,9 +18,6 @@ fn default_k_nu() -> f64 {
 }
 fn default_k_alpha() -> f64 {
     1.0
-}
-fn default_k_delta() -> f64 {
-    0.44
 }
 fn default_scale() -> f64 {
     1.0
@@ -27,8 +29,10 @@ fn default_skin() -> f64 {
     0.3
 }
 
-/// A scheme preset, as read from `schemes/NAME.ron`.
-#[derive(Clone, Debug, Deserialize)]
+/// A scheme preset, as read from `schemes/NAME.ron`: every model field holds
+/// the model type itself (its own parameters; what models share comes from the
+/// run's [`sph_core::Context`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, rename = "Scheme")]
 pub struct SchemeSpec {
     /// Preset name.
@@ -56,35 +60,35 @@ pub struct SchemeSpec {
     pub tensile_control: bool,
     /// Monaghan–Gingold artificial viscosity (off when absent).
     #[serde(default)]
-    pub artificial_viscosity: Option<ArtificialViscositySpec>,
+    pub artificial_viscosity: Option<ArtificialViscosity>,
     /// The δ-SPH momentum viscosity α h c0 ρ0 Σ π_ij ∇W V_j / ρ_i (off when absent;
     /// exclusive with `artificial_viscosity`).
     #[serde(default)]
-    pub delta_sph_viscosity: Option<ArtificialViscositySpec>,
+    pub delta_sph_viscosity: Option<DeltaSphViscosity>,
     /// Diffusion in the continuity equation, or EDAC's pressure equation (off when
     /// absent).
     #[serde(default)]
-    pub density_diffusion: Option<DensityDiffusionSpec>,
+    pub density_diffusion: Option<DensityDiffusion>,
     /// XSPH velocity correction (off when absent).
     #[serde(default)]
-    pub xsph: Option<XsphSpec>,
+    pub xsph: Option<Xsph>,
     /// Density re-initialisation (Shepard or MLS every N steps; off when absent).
     #[serde(default)]
-    pub density_filter: Option<DensityFilterSpec>,
+    pub density_filter: Option<DensityFilter>,
     /// Particle shifting (δ⁺-SPH; off when absent).
     #[serde(default)]
     pub shifting: Option<ShiftingSpec>,
     /// δ-LES-SPH Smagorinsky eddy viscosity (off when absent; exclusive with the
     /// other numerical viscosities).
     #[serde(default)]
-    pub eddy_viscosity: Option<EddyViscositySpec>,
+    pub eddy_viscosity: Option<LesViscosity>,
     /// Riemann fluxes Θ^ρ, Θ^u in place of the density diffusion (off when absent;
     /// exclusive with `density_diffusion`).
     #[serde(default)]
-    pub riemann: Option<RiemannSpec>,
+    pub riemann: Option<RiemannSph>,
     /// The acoustic damper α₂ ρ0 c0 h Σ (ċ_j + ċ_i)∇W V_j (off when absent).
     #[serde(default)]
-    pub acoustic_damper: Option<AcousticDamperSpec>,
+    pub acoustic_damper: Option<AcousticDamper>,
     /// Time-step control.
     #[serde(default)]
     pub time_step: TimeStepSpec,
@@ -98,10 +102,9 @@ impl SchemeSpec {
     /// α of the scheme's numerical viscosity (Monaghan–Gingold or δ-SPH; 0 when
     /// it has none).
     pub fn viscosity_alpha(&self) -> f64 {
-        self.artificial_viscosity
-            .as_ref()
-            .or(self.delta_sph_viscosity.as_ref())
-            .map_or(0.0, |v| v.alpha)
+        let av = self.artificial_viscosity.map(|v| v.alpha);
+        av.or(self.delta_sph_viscosity.map(|v| v.alpha))
+            .unwrap_or(0.0)
     }
 
     /// The scheme without each of its optional terms in turn: (the term's field
@@ -135,105 +138,98 @@ impl SchemeSpec {
 
     /// Sets α of whichever numerical viscosity the scheme has.
     pub fn set_viscosity_alpha(&mut self, alpha: f64) {
-        for v in [
-            &mut self.artificial_viscosity,
-            &mut self.delta_sph_viscosity,
-        ] {
-            if let Some(v) = v.as_mut() {
-                v.alpha = alpha;
-            }
+        if let Some(v) = self.artificial_viscosity.as_mut() {
+            v.alpha = alpha;
+        }
+        if let Some(v) = self.delta_sph_viscosity.as_mut() {
+            v.alpha = alpha;
         }
     }
-}
 
-/// Diffusion models of the continuity (or pressure) equation.
-#[derive(Clone, Debug, Deserialize)]
-pub enum DensityDiffusionSpec {
-    /// Molteni & Colagrossi 2009, D = ξ h c0 Δρ.
-    MolteniColagrossi {
-        /// ξ.
-        xi: f64,
-    },
-    /// Ferrari et al. 2009: upwind density flux, no parameter.
-    Ferrari,
-    /// Antuono et al. (δ-SPH), with renormalised density gradients.
-    Antuono {
-        /// δ (0.1 is the usual choice).
-        delta: f64,
-    },
-    /// Green, Vacondio & Peiró 2019: δ-SPH as a Riemann solver with limited
-    /// first-order reconstruction, no δ.
-    Green {
-        /// Slope limiter (default van Albada).
-        #[serde(default)]
-        limiter: sph_diffusion::Limiter,
-    },
-    /// Fatehi & Manzari 2012: β Δt times the consistent pressure Laplacian.
-    FatehiManzari {
-        /// β (1 in the paper).
-        #[serde(default = "one")]
-        beta: f64,
-    },
-    /// Fourtakas et al. 2019: Molteni–Colagrossi on the dynamic density, between
-    /// fluid particles.
-    Fourtakas {
-        /// δ.
-        delta: f64,
-    },
-    /// Fourtakas et al. 2019, full variant: wall neighbours take part too.
-    FourtakasFull {
-        /// δ.
-        delta: f64,
-    },
-    /// δ-LES-SPH (Di Mascio et al. 2017; Antuono et al. 2021): δ-SPH diffusion with
-    /// the coefficient δ_ij from the velocity gradients, (C_δ l)² ‖D‖.
-    Les {
-        /// C_δ (6).
-        #[serde(default = "six")]
-        c_delta: f64,
-        /// l/Δx (1).
-        #[serde(default = "one")]
-        l_over_dx: f64,
-        /// K_δ of the time-step bound Δt ≤ K_δ h²/ν^δ_max (the seed's 0.44).
-        #[serde(default = "default_k_delta")]
-        k_delta: f64,
-    },
-    /// EDAC (Ramachandran & Puri 2019): the pressure evolves with
-    /// dp/dt = −ρc0²∇·u + (α h c0/8)∇²p instead of following the equation of state.
-    Edac {
-        /// α (0.5 in the paper).
-        alpha: f64,
-    },
-}
-
-fn one() -> f64 {
-    1.0
-}
-fn six() -> f64 {
-    6.0
-}
-fn cs_default() -> f64 {
-    0.12
-}
-
-impl DensityDiffusionSpec {
-    /// The coefficient (ξ, δ, β or α; 1 for the parameter-free models).
-    pub fn coefficient(&self) -> f64 {
-        match self {
-            DensityDiffusionSpec::MolteniColagrossi { xi } => *xi,
-            DensityDiffusionSpec::Antuono { delta }
-            | DensityDiffusionSpec::Fourtakas { delta }
-            | DensityDiffusionSpec::FourtakasFull { delta } => *delta,
-            DensityDiffusionSpec::FatehiManzari { beta } => *beta,
-            DensityDiffusionSpec::Edac { alpha } => *alpha,
-            DensityDiffusionSpec::Les { c_delta, .. } => *c_delta,
-            DensityDiffusionSpec::Ferrari | DensityDiffusionSpec::Green { .. } => 1.0,
+    /// The checks of every model the scheme holds, each error's field given from
+    /// the scheme's root (`density_diffusion.delta`), and the checks of the
+    /// scheme's own fields (one numerical viscosity, the Riemann fluxes in place
+    /// of the density diffusion, the time-step coefficients, the skin).
+    pub fn check(&self) -> Vec<ParamError> {
+        let mut e = Vec::new();
+        fn add(e: &mut Vec<ParamError>, path: &str, m: Option<&dyn Model>) {
+            if let Some(m) = m {
+                e.extend(m.check().into_iter().map(|x| x.within(path)));
+            }
         }
+        add(
+            &mut e,
+            "artificial_viscosity",
+            self.artificial_viscosity.as_ref().map(|m| m as _),
+        );
+        add(
+            &mut e,
+            "delta_sph_viscosity",
+            self.delta_sph_viscosity.as_ref().map(|m| m as _),
+        );
+        add(
+            &mut e,
+            "density_diffusion",
+            self.density_diffusion.as_ref().map(|m| m as _),
+        );
+        add(&mut e, "xsph", self.xsph.as_ref().map(|m| m as _));
+        add(
+            &mut e,
+            "density_filter",
+            self.density_filter.as_ref().map(|m| m as _),
+        );
+        add(&mut e, "shifting", self.shifting.as_ref().map(|m| m as _));
+        add(
+            &mut e,
+            "eddy_viscosity",
+            self.eddy_viscosity.as_ref().map(|m| m as _),
+        );
+        add(&mut e, "riemann", self.riemann.as_ref().map(|m| m as _));
+        add(
+            &mut e,
+            "acoustic_damper",
+            self.acoustic_damper.as_ref().map(|m| m as _),
+        );
+        let mut rule = |ok: bool, field: &str, message: &str| {
+            if !ok {
+                e.push(ParamError::new(field, message));
+            }
+        };
+        rule(
+            self.delta_sph_viscosity.is_none() || self.artificial_viscosity.is_none(),
+            "delta_sph_viscosity",
+            "choose one numerical viscosity: `artificial_viscosity` or `delta_sph_viscosity`",
+        );
+        rule(
+            self.riemann.is_none() || self.density_diffusion.is_none(),
+            "riemann",
+            "the Riemann fluxes replace the density diffusion: remove `density_diffusion`",
+        );
+        rule(
+            self.eddy_viscosity.is_none()
+                || (self.artificial_viscosity.is_none() && self.delta_sph_viscosity.is_none()),
+            "eddy_viscosity",
+            "choose one numerical viscosity: `artificial_viscosity`, `delta_sph_viscosity` or `eddy_viscosity`",
+        );
+        e.extend(
+            self.time_step
+                .check()
+                .into_iter()
+                .map(|x| x.within("time_step")),
+        );
+        let skin = self.neighbour_skin;
+        if !(0.0..1.0).contains(&skin) {
+            e.push(ParamError::new(
+                "neighbour_skin",
+                format!("expected a fraction of the support in [0, 1), found {skin}"),
+            ));
+        }
+        e
     }
 }
 
 /// How shifted particles enter the equations.
-#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Deserialize)]
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum AdvectionForm {
     /// Positions moved with u + δu, equations untouched (δ⁺-SPH of Sun et al. 2017).
     Plain,
@@ -245,7 +241,7 @@ pub enum AdvectionForm {
 }
 
 /// Particle shifting: the δ⁺ shifting velocity and how it enters the equations.
-#[derive(Clone, Debug, Default, Deserialize)]
+#[derive(Copy, Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ShiftingSpec {
     /// δ⁺ parameters (R, n, λ_s, cap).
@@ -262,82 +258,8 @@ pub struct ShiftingSpec {
     pub mach: Option<f64>,
 }
 
-/// Smagorinsky eddy viscosity ν_T = (C_S l)² ‖D‖ of δ-LES-SPH.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct EddyViscositySpec {
-    /// C_S (0.12).
-    #[serde(default = "cs_default")]
-    pub cs: f64,
-    /// l/Δx (1).
-    #[serde(default = "one")]
-    pub l_over_dx: f64,
-}
-
-/// Riemann-solver SPH: the PVRS interface state between reconstructed states.
-#[derive(Clone, Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RiemannSpec {
-    /// `FirstOrder` or `Muscl(limiter)` (default `Muscl(VanLeer)`).
-    #[serde(default)]
-    pub reconstruction: sph_riemann::Reconstruction,
-    /// η of the low-dissipation limiter of Zhang, Hu & Adams 2017 (3 in the paper;
-    /// off when absent).
-    #[serde(default)]
-    pub low_dissipation: Option<f64>,
-}
-
-/// The acoustic damper of δ⁺-SPH.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct AcousticDamperSpec {
-    /// Dimensionless α₂ of ξ = α₂ ρ0 c0 h.
-    pub alpha2: f64,
-}
-
-/// XSPH parameters.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct XsphSpec {
-    /// ε (0.5 is usual).
-    pub epsilon: f64,
-}
-
-/// Density re-initialisation every `every` steps.
-#[derive(Clone, Debug, Deserialize)]
-pub enum DensityFilterSpec {
-    /// Shepard (zeroth-order) filter.
-    Shepard {
-        /// Steps between filters.
-        every: usize,
-    },
-    /// Moving-least-squares (first-order) filter.
-    Mls {
-        /// Steps between filters.
-        every: usize,
-    },
-}
-
-impl DensityFilterSpec {
-    /// The filter and its period.
-    pub fn filter(&self) -> (sph_diffusion::DensityFilter, usize) {
-        match self {
-            DensityFilterSpec::Shepard { every } => (sph_diffusion::DensityFilter::Shepard, *every),
-            DensityFilterSpec::Mls { every } => (sph_diffusion::DensityFilter::Mls, *every),
-        }
-    }
-}
-
-/// Artificial viscosity parameters.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ArtificialViscositySpec {
-    /// α.
-    pub alpha: f64,
-}
-
 /// Coefficients of Δt = min(Δt_c, Δt_v, Δt_a, Δt_δ).
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TimeStepSpec {
     /// K_c of Δt_c = K_c h/c0 (default: per integrator, 1.3 for RK4, 0.25 otherwise).
@@ -372,5 +294,55 @@ impl Default for TimeStepSpec {
             fixed: None,
             scale: default_scale(),
         }
+    }
+}
+
+impl Model for ShiftingSpec {
+    fn check(&self) -> Vec<ParamError> {
+        let mut e: Vec<_> = self
+            .delta_plus
+            .check()
+            .into_iter()
+            .map(|x| x.within("delta_plus"))
+            .collect();
+        e.extend(
+            self.detection
+                .check()
+                .into_iter()
+                .map(|x| x.within("detection")),
+        );
+        if let Some(m) = self.mach {
+            if !(m > 0.0 && m < 1.0) {
+                e.push(ParamError::new(
+                    "mach",
+                    format!("expected 0 < Ma < 1, found {m}"),
+                ));
+            }
+        }
+        e
+    }
+}
+
+impl TimeStepSpec {
+    /// The coefficients that are not positive.
+    pub fn check(&self) -> Vec<ParamError> {
+        let mut e = Vec::new();
+        let mut positive = |v: Option<f64>, field: &str, what: &str| {
+            if let Some(v) = v {
+                if !(v.is_finite() && v > 0.0) {
+                    e.push(ParamError::new(
+                        field,
+                        format!("expected a positive {what}, found {v}"),
+                    ));
+                }
+            }
+        };
+        positive(self.courant, "courant", "coefficient");
+        positive(Some(self.k_a), "k_a", "coefficient");
+        positive(Some(self.k_nu), "k_nu", "coefficient");
+        positive(Some(self.k_alpha), "k_alpha", "coefficient");
+        positive(Some(self.scale), "scale", "factor");
+        positive(self.fixed, "fixed", "time step");
+        e
     }
 }

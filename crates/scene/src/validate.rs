@@ -1,8 +1,8 @@
 //! Physical-sense checks of a scene together with its scheme.
 
 use crate::{
-    Block, BodyForce, ConfigError, DensityDiffusionSpec, EosSpec, InitialPressure, Probe, Scene,
-    SchemeSpec, SoundSpeed, Source, Velocity, Wall,
+    Block, BodyForce, ConfigError, EosSpec, InitialPressure, Probe, Scene, SchemeSpec, SoundSpeed,
+    Source, Velocity, Wall,
 };
 
 struct Checker<'a> {
@@ -363,139 +363,10 @@ pub fn validate(
         "stability.spray_fraction",
         || format!("expected a fraction in [0, 1), found {spray}"),
     );
-    // The scheme.
-    let mut s = Checker {
-        src: ksrc,
-        errors: Vec::new(),
-    };
-    if let Some(av) = &scheme.artificial_viscosity {
-        s.check(
-            av.alpha >= 0.0 && av.alpha.is_finite(),
-            "artificial_viscosity.alpha",
-            || format!("expected α ≥ 0, found {}", av.alpha),
-        );
+    // The scheme: each model checks its own parameters (`sph_core::Model`).
+    for e in scheme.check() {
+        c.errors.push(ksrc.error_at(&e.field, e.message));
     }
-    if let Some(av) = &scheme.delta_sph_viscosity {
-        s.check(
-            av.alpha >= 0.0 && av.alpha.is_finite(),
-            "delta_sph_viscosity.alpha",
-            || format!("expected α ≥ 0, found {}", av.alpha),
-        );
-        s.check(
-            scheme.artificial_viscosity.is_none(),
-            "delta_sph_viscosity",
-            || {
-                "choose one numerical viscosity: `artificial_viscosity` or `delta_sph_viscosity`"
-                    .into()
-            },
-        );
-    }
-    if let Some(dd) = &scheme.density_diffusion {
-        let c = dd.coefficient();
-        s.check(c >= 0.0 && c.is_finite(), "density_diffusion", || {
-            format!("expected a coefficient ≥ 0, found {c}")
-        });
-        if let DensityDiffusionSpec::Les { k_delta, .. } = dd {
-            s.positive(*k_delta, "density_diffusion.k_delta", "coefficient");
-        }
-    }
-    if let Some(r) = &scheme.riemann {
-        s.check(scheme.density_diffusion.is_none(), "riemann", || {
-            "the Riemann fluxes replace the density diffusion: remove `density_diffusion`".into()
-        });
-        if let Some(eta) = r.low_dissipation {
-            s.check(
-                eta > 0.0 && eta.is_finite(),
-                "riemann.low_dissipation",
-                || format!("expected η > 0, found {eta}"),
-            );
-        }
-    }
-    if let Some(ad) = &scheme.acoustic_damper {
-        s.check(
-            ad.alpha2 >= 0.0 && ad.alpha2.is_finite(),
-            "acoustic_damper.alpha2",
-            || format!("expected α₂ ≥ 0, found {}", ad.alpha2),
-        );
-    }
-    if let Some(ev) = &scheme.eddy_viscosity {
-        s.check(
-            ev.cs > 0.0 && ev.cs.is_finite() && ev.l_over_dx > 0.0 && ev.l_over_dx.is_finite(),
-            "eddy_viscosity",
-            || {
-                format!(
-                    "expected C_S > 0 and l/Δx > 0, found {} and {}",
-                    ev.cs, ev.l_over_dx
-                )
-            },
-        );
-        s.check(
-            scheme.artificial_viscosity.is_none() && scheme.delta_sph_viscosity.is_none(),
-            "eddy_viscosity",
-            || "choose one numerical viscosity: `artificial_viscosity`, `delta_sph_viscosity` or `eddy_viscosity`".into(),
-        );
-    }
-    if let Some(sh) = &scheme.shifting {
-        let p = &sh.delta_plus;
-        s.check(
-            p.r >= 0.0 && p.r.is_finite() && p.n >= 0,
-            "shifting.delta_plus",
-            || format!("expected R ≥ 0 and n ≥ 0, found {} and {}", p.r, p.n),
-        );
-        s.check(
-            p.max_speed_ratio > 0.0 && p.max_speed_ratio.is_finite(),
-            "shifting.delta_plus.max_speed_ratio",
-            || format!("expected a cap > 0, found {}", p.max_speed_ratio),
-        );
-        let d = &sh.detection;
-        s.check(
-            0.0 <= d.lambda_min && d.lambda_min <= d.lambda_max && d.lambda_max <= 1.5,
-            "shifting.detection",
-            || {
-                format!(
-                    "expected 0 ≤ lambda_min ≤ lambda_max ≤ 1.5, found {} and {}",
-                    d.lambda_min, d.lambda_max
-                )
-            },
-        );
-        if let Some(m) = sh.mach {
-            s.check(m > 0.0 && m < 1.0, "shifting.mach", || {
-                format!("expected 0 < Ma < 1, found {m}")
-            });
-        }
-    }
-    if let Some(x) = &scheme.xsph {
-        s.check(x.epsilon >= 0.0 && x.epsilon <= 1.0, "xsph.epsilon", || {
-            format!("expected 0 ≤ ε ≤ 1, found {}", x.epsilon)
-        });
-    }
-    if let Some(f) = &scheme.density_filter {
-        let (_, every) = f.filter();
-        s.check(every >= 1, "density_filter.every", || {
-            "expected a period of at least 1 step".into()
-        });
-    }
-    if let Some(k) = scheme.time_step.courant {
-        s.positive(k, "time_step.courant", "coefficient");
-    }
-    s.positive(scheme.time_step.k_a, "time_step.k_a", "coefficient");
-    s.positive(scheme.time_step.k_nu, "time_step.k_nu", "coefficient");
-    s.positive(scheme.time_step.k_alpha, "time_step.k_alpha", "coefficient");
-    s.positive(scheme.time_step.scale, "time_step.scale", "factor");
-    if let Some(f) = scheme.time_step.fixed {
-        s.positive(f, "time_step.fixed", "time step");
-    }
-    s.check(
-        scheme.neighbour_skin >= 0.0 && scheme.neighbour_skin < 1.0,
-        "neighbour_skin",
-        || {
-            format!(
-                "expected a fraction of the support in [0, 1), found {}",
-                scheme.neighbour_skin
-            )
-        },
-    );
-    c.errors.extend(s.errors);
     if c.errors.is_empty() {
         Ok(())
     } else {

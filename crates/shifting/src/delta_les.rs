@@ -31,7 +31,9 @@
 //! particle hydrodynamics method from a large eddy simulation perspective.
 //! Generalization to a quasi-Lagrangian model", Phys. Fluids 33 (2021) 015102.
 
-use sph_core::{Dim, Fields, Needs, PairGeom, Rates, Term, TermInfo};
+use sph_core::{
+    model, Context, Dim, Fields, Model, Needs, PairGeom, ParamError, Rates, Term, TermInfo,
+};
 use sph_diffusion::{corrected_jump, viscous_pair, viscous_pair_both, PairwiseDiffusion};
 
 /// x².
@@ -71,26 +73,55 @@ fn bound_rate(c: f64, k: f64, h: f64, strain_ij: f64) -> f64 {
     c * strain_ij / (k * h * h)
 }
 
-/// The Smagorinsky eddy viscosity term.
-#[derive(Copy, Clone, Debug)]
+/// The Smagorinsky eddy viscosity term (Δx, ρ0, h and the bound's K_ν from the
+/// run's [`Context`]); a scheme file selects it as
+/// `eddy_viscosity: (cs: 0.12, l_over_dx: 1.0)`.
+#[derive(Copy, Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct LesViscosity {
-    /// C_S (0.12).
+    /// C_S (default 0.12).
+    #[serde(default = "default_cs")]
     pub cs: f64,
-    /// Filter length l.
-    pub l: f64,
-    /// Reference density ρ0.
-    pub rho0: f64,
-    /// Smoothing length h (time-step bound).
-    pub h: f64,
-    /// K_ν of Δt ≤ K_ν h²/ν^T_max.
-    pub k_nu: f64,
+    /// Filter length l over the particle spacing Δx (default 1).
+    #[serde(default = "one")]
+    pub l_over_dx: f64,
+}
+
+fn default_cs() -> f64 {
+    0.12
+}
+fn one() -> f64 {
+    1.0
+}
+fn default_c_delta() -> f64 {
+    6.0
+}
+fn default_k_delta() -> f64 {
+    0.44
+}
+
+impl Default for LesViscosity {
+    fn default() -> Self {
+        LesViscosity {
+            cs: default_cs(),
+            l_over_dx: one(),
+        }
+    }
+}
+
+impl Model for LesViscosity {
+    fn check(&self) -> Vec<ParamError> {
+        let mut e: Vec<_> = model::positive(self.cs, "cs", "C_S").into_iter().collect();
+        e.extend(model::positive(self.l_over_dx, "l_over_dx", "l/Δx"));
+        e
+    }
 }
 
 impl LesViscosity {
     /// K ν_ij^T of the pair: K = 2(d + 2) times the harmonic mean of ν_i^T, ν_j^T.
     #[inline(always)]
     fn pair_coefficient<D: Dim>(&self, f: &Fields<'_, D>, g: &PairGeom<D>) -> f64 {
-        let nu = sq(self.cs * self.l) * pair_strain(f, g);
+        let nu = sq(self.cs * (self.l_over_dx * f.ctx.dx)) * pair_strain(f, g);
         2.0 * (D::N as f64 + 2.0) * nu
     }
 }
@@ -101,7 +132,7 @@ impl<D: Dim> Term<D> for LesViscosity {
     }
     #[inline(always)]
     fn pair(&self, f: &Fields<'_, D>, g: &PairGeom<D>, acc: &mut Rates<D>) {
-        acc.du += viscous_pair(f, g, self.pair_coefficient(f, g), self.rho0);
+        acc.du += viscous_pair(f, g, self.pair_coefficient(f, g), f.ctx.rho0);
     }
     #[inline(always)]
     fn pair_both(
@@ -112,7 +143,7 @@ impl<D: Dim> Term<D> for LesViscosity {
         acc_i: &mut Rates<D>,
         acc_j: &mut Rates<D>,
     ) {
-        let (a, b) = viscous_pair_both(f, g, self.pair_coefficient(f, g), self.rho0);
+        let (a, b) = viscous_pair_both(f, g, self.pair_coefficient(f, g), f.ctx.rho0);
         acc_i.du += a;
         acc_j.du += b;
     }
@@ -121,45 +152,70 @@ impl<D: Dim> Term<D> for LesViscosity {
     }
     #[inline(always)]
     fn flow_dt_rate(&self, f: &Fields<'_, D>, g: &PairGeom<D>) -> f64 {
-        let c = sq(self.cs * self.l);
-        bound_rate(c, self.k_nu, self.h, pair_strain(f, g))
+        let c = sq(self.cs * (self.l_over_dx * f.ctx.dx));
+        bound_rate(c, f.ctx.bounds.k_nu, f.ctx.h, pair_strain(f, g))
     }
-    fn info(&self) -> Vec<TermInfo> {
+    fn info(&self, ctx: &Context) -> Vec<TermInfo> {
         vec![TermInfo::new("les-viscosity")
             .num("cs", self.cs)
-            .num("l", self.l)]
+            .num("l", self.l_over_dx * ctx.dx)]
     }
 }
 
-/// The velocity-gradient density diffusion of δ-LES-SPH.
-#[derive(Copy, Clone, Debug)]
+/// The velocity-gradient density diffusion of δ-LES-SPH (Δx and h from the
+/// run's [`Context`]); a scheme file selects it as
+/// `density_diffusion: Les(c_delta: 6.0, l_over_dx: 1.0, k_delta: 0.44)`.
+#[derive(Copy, Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct LesDiffusion {
-    /// C_δ.
+    /// C_δ (default 6).
+    #[serde(default = "default_c_delta")]
     pub c_delta: f64,
-    /// Filter length l.
-    pub l: f64,
-    /// Smoothing length (for η²).
-    pub h: f64,
-    /// K_δ of the bound Δt ≤ K_δ h²/ν^δ_max (the seed's 0.44).
+    /// Filter length l over the particle spacing Δx (default 1).
+    #[serde(default = "one")]
+    pub l_over_dx: f64,
+    /// K_δ of the bound Δt ≤ K_δ h²/ν^δ_max (default the seed's 0.44).
+    #[serde(default = "default_k_delta")]
     pub k_delta: f64,
 }
 
-impl<D: Dim> PairwiseDiffusion<D> for LesDiffusion {
-    fn h(&self) -> f64 {
-        self.h
+impl Default for LesDiffusion {
+    fn default() -> Self {
+        LesDiffusion {
+            c_delta: default_c_delta(),
+            l_over_dx: one(),
+            k_delta: default_k_delta(),
+        }
     }
+}
+
+impl Model for LesDiffusion {
+    fn check(&self) -> Vec<ParamError> {
+        let mut e: Vec<_> = model::non_negative(self.c_delta, "c_delta", "C_δ")
+            .into_iter()
+            .collect();
+        e.extend(model::positive(self.l_over_dx, "l_over_dx", "l/Δx"));
+        e.extend(model::positive(self.k_delta, "k_delta", "K_δ"));
+        e
+    }
+    fn is_on(&self) -> bool {
+        self.c_delta > 0.0
+    }
+}
+
+impl<D: Dim> PairwiseDiffusion<D> for LesDiffusion {
     fn needs(&self) -> Needs {
         Needs::GRAD_RHO.union(Needs::STRAIN)
     }
     #[inline(always)]
     fn coefficient(&self, f: &Fields<'_, D>, g: &PairGeom<D>) -> f64 {
-        sq(self.c_delta * self.l) * pair_strain(f, g)
+        sq(self.c_delta * (self.l_over_dx * f.ctx.dx)) * pair_strain(f, g)
     }
     #[inline(always)]
     fn psi(&self, f: &Fields<'_, D>, g: &PairGeom<D>) -> f64 {
         corrected_jump::<D>(f.rho, &f.aux.grad_rho, g)
     }
-    fn dt_bound(&self) -> Option<f64> {
+    fn dt_bound(&self, _ctx: &Context) -> Option<f64> {
         None
     }
     fn has_flow_bound(&self) -> bool {
@@ -167,13 +223,13 @@ impl<D: Dim> PairwiseDiffusion<D> for LesDiffusion {
     }
     #[inline(always)]
     fn flow_dt_rate(&self, f: &Fields<'_, D>, g: &PairGeom<D>) -> f64 {
-        let c = sq(self.c_delta * self.l);
-        bound_rate(c, self.k_delta, self.h, pair_strain(f, g))
+        let c = sq(self.c_delta * (self.l_over_dx * f.ctx.dx));
+        bound_rate(c, self.k_delta, f.ctx.h, pair_strain(f, g))
     }
-    fn info(&self) -> TermInfo {
+    fn info(&self, ctx: &Context) -> TermInfo {
         TermInfo::new("les-diffusion")
             .num("c_delta", self.c_delta)
-            .num("l", self.l)
+            .num("l", self.l_over_dx * ctx.dx)
             .num("k_delta", self.k_delta)
     }
 }

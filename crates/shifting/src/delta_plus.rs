@@ -52,7 +52,7 @@
 //! (2019) 912–934.
 
 use crate::free_surface::{marks_region, unit_normal};
-use sph_core::{Dim, Fields, PairGeom, PairPass, TermInfo, Vector};
+use sph_core::{Dim, Fields, Model, PairGeom, PairPass, ParamError, TermInfo, Vector};
 
 /// Parameters of δ⁺ shifting.
 #[derive(Copy, Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -73,6 +73,26 @@ pub struct DeltaPlusParams {
     /// Shifting of particles with a wall particle in their support.
     #[serde(default)]
     pub near_walls: NearWalls,
+}
+
+impl Model for DeltaPlusParams {
+    fn check(&self) -> Vec<ParamError> {
+        let mut e = Vec::new();
+        if !(self.r >= 0.0 && self.r.is_finite() && self.n >= 0) {
+            e.push(ParamError::new(
+                "",
+                format!("expected R ≥ 0 and n ≥ 0, found {} and {}", self.r, self.n),
+            ));
+        }
+        let cap = self.max_speed_ratio;
+        if !(cap > 0.0 && cap.is_finite()) {
+            e.push(ParamError::new(
+                "max_speed_ratio",
+                format!("expected a cap > 0, found {cap}"),
+            ));
+        }
+        e
+    }
 }
 
 /// Shifting of particles that have wall particles within their support.

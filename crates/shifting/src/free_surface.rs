@@ -22,7 +22,7 @@
 //! detection and level-set function definition in SPH solvers", J. Comput. Phys.
 //! 229 (2010) 3652–3663.
 
-use sph_core::{Dim, Fields, PairGeom, PairPass, Vector};
+use sph_core::{Dim, Fields, Model, PairGeom, PairPass, ParamError, Vector};
 
 /// Thresholds of the detection.
 #[derive(Copy, Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -49,6 +49,21 @@ impl Default for FreeSurfaceDetection {
             lambda_min: default_lambda_min(),
             lambda_max: default_lambda_max(),
         }
+    }
+}
+
+impl Model for FreeSurfaceDetection {
+    fn check(&self) -> Vec<ParamError> {
+        let (lo, hi) = (self.lambda_min, self.lambda_max);
+        (!(0.0 <= lo && lo <= hi && hi <= 1.5))
+            .then(|| {
+                ParamError::new(
+                    "",
+                    format!("expected 0 ≤ lambda_min ≤ lambda_max ≤ 1.5, found {lo} and {hi}"),
+                )
+            })
+            .into_iter()
+            .collect()
     }
 }
 

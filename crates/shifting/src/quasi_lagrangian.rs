@@ -48,7 +48,7 @@ use sph_core::{Dim, Evolved, Fields, Needs, PairGeom, Rates, Term, TermInfo, Vec
 
 /// The consistent terms of the shifted advection; `mass` switches the δ-ALE mass
 /// equation on.
-#[derive(Copy, Clone, Debug, Default)]
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
 pub struct QuasiLagrangian {
     /// Integrate dm/dt (δ-ALE-SPH) instead of keeping masses constant.
     pub mass: bool,
@@ -106,7 +106,7 @@ impl<D: Dim> Term<D> for QuasiLagrangian {
             acc_j.dm -= dm;
         }
     }
-    fn info(&self) -> Vec<TermInfo> {
+    fn info(&self, _ctx: &sph_core::Context) -> Vec<TermInfo> {
         vec![TermInfo::new(if self.mass {
             "delta-ale"
         } else {

@@ -4,7 +4,7 @@
 //! `cargo run --release -p sph-solver --example compose`
 
 use glam::DVec2;
-use sph_core::{Dim, Fields, Rates, Term, TermInfo, D2};
+use sph_core::{Context, Dim, Fields, Rates, Term, TermInfo, D2};
 use sph_integrators::{Integrator, IntegratorKind};
 use sph_kernels::{Kernel, WendlandC4};
 use sph_solver::{
@@ -22,7 +22,7 @@ impl<D: Dim> Term<D> for LinearDrag {
     fn particle(&self, f: &Fields<'_, D>, i: usize, acc: &mut Rates<D>) {
         acc.du -= f.u[i] * self.k;
     }
-    fn info(&self) -> Vec<TermInfo> {
+    fn info(&self, _ctx: &Context) -> Vec<TermInfo> {
         vec![TermInfo::new("linear-drag").num("k", self.k)]
     }
 }
@@ -59,7 +59,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     )?;
 
     let h = scene.h_over_dx * scene.dx;
-    let eos = setup::eos_of(&scene);
     // The composition: four standard terms and one of our own.
     let terms = (
         Continuity,
@@ -67,7 +66,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             form: PressureForm::Sum,
             ..Default::default()
         },
-        ArtificialViscosity::new(0.05, h, eos),
+        ArtificialViscosity { alpha: 0.05 },
         Gravity::<D2> {
             g: DVec2::new(0.0, -9.81),
         },
@@ -80,12 +79,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         terms,
         sim_config(&scene, &scheme),
     )?;
-    let settings = run_settings(
-        &scene,
-        &scheme,
-        sim.terms.dt_bound(),
-        Arc::new(AtomicBool::new(false)),
-    );
+    let settings = run_settings(&scene, &scheme, Arc::new(AtomicBool::new(false)));
     let mut integrator = Integrator::<D2>::new(IntegratorKind::Rk4);
     let outcome = run(
         &mut sim,
@@ -94,7 +88,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &settings,
         &mut Print,
     )?;
-    let names: Vec<String> = sim.terms.info().into_iter().map(|t| t.name).collect();
+    let names: Vec<String> = sim
+        .terms
+        .info(sim.context())
+        .into_iter()
+        .map(|t| t.name)
+        .collect();
     println!("terms: {}", names.join(", "));
     println!(
         "{:?} after {} steps ({} RHS evaluations)",

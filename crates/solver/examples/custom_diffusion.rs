@@ -5,7 +5,7 @@
 //!
 //! `cargo run --release -p sph-solver --example custom_diffusion`
 
-use sph_core::{Dim, Fields, Needs, PairGeom, TermInfo, D2};
+use sph_core::{Context, Dim, Fields, Needs, PairGeom, TermInfo, D2};
 use sph_diffusion::{DeltaSphViscosity, Fourtakas, PairwiseDiffusion, Xsph};
 use sph_integrators::{Integrator, IntegratorKind};
 use sph_kernels::{Kernel, WendlandC2};
@@ -13,18 +13,14 @@ use sph_solver::{run, run_settings, setup, sim_config, ProbeSet, Recorder, Simul
 use sph_terms::{Continuity, Gravity, PressureForm, PressureGradient};
 use std::sync::{atomic::AtomicBool, Arc};
 
-/// A new model: ξ h c0 Δρ between bulk particles only.
+/// A new model: ξ h c0 Δρ between bulk particles only (h and c0 from the run's
+/// `Context`, shared by every model).
 #[derive(Copy, Clone)]
 struct BulkMolteni {
     xi: f64,
-    h: f64,
-    c0: f64,
 }
 
 impl<D: Dim> PairwiseDiffusion<D> for BulkMolteni {
-    fn h(&self) -> f64 {
-        self.h
-    }
     fn needs(&self) -> Needs {
         Needs::RENORMALISATION // for λ
     }
@@ -32,7 +28,7 @@ impl<D: Dim> PairwiseDiffusion<D> for BulkMolteni {
         // Symmetric in (i, j), so the term still conserves volume exactly.
         let bulk = f.aux.lambda[g.i].min(f.aux.lambda[g.j]) > 0.75;
         if bulk {
-            self.xi * self.h * self.c0
+            self.xi * f.ctx.h * f.ctx.c0
         } else {
             0.0
         }
@@ -40,10 +36,10 @@ impl<D: Dim> PairwiseDiffusion<D> for BulkMolteni {
     fn psi(&self, f: &Fields<'_, D>, g: &PairGeom<D>) -> f64 {
         f.rho[g.j] - f.rho[g.i]
     }
-    fn dt_bound(&self) -> Option<f64> {
-        sph_diffusion::delta_bound(self.xi, self.h, self.c0)
+    fn dt_bound(&self, ctx: &Context) -> Option<f64> {
+        sph_diffusion::delta_bound(self.xi, ctx.h, ctx.c0)
     }
-    fn info(&self) -> TermInfo {
+    fn info(&self, _ctx: &Context) -> TermInfo {
         TermInfo::new("bulk-molteni").num("xi", self.xi)
     }
 }
@@ -59,12 +55,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         r#"Scheme(name: "custom", description: "composed in Rust", integrator: Rk4)"#,
         &[],
     )?;
-    let (h, c0, rho0) = (
-        scene.h_over_dx * scene.dx,
-        scene.fluid.sound_speed.c0(),
-        scene.fluid.rho0,
-    );
-    let eos = setup::eos_of(&scene);
+    let (h, rho0) = (scene.h_over_dx * scene.dx, scene.fluid.rho0);
 
     // The composition: any tuple of terms is a term.
     let terms = (
@@ -73,22 +64,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             form: PressureForm::Sum,
             ..Default::default()
         },
-        DeltaSphViscosity {
-            alpha: 0.02,
-            h,
-            c0,
-            rho0,
-            k_alpha: 1.0,
-        },
+        DeltaSphViscosity { alpha: 0.02 },
         Fourtakas {
             delta: 0.1,
-            h,
-            c0,
-            g: [0.0, -9.81, 0.0],
-            eos,
             full: false,
         },
-        BulkMolteni { xi: 0.05, h, c0 },
+        BulkMolteni { xi: 0.05 },
         Xsph { epsilon: 0.1 },
         Gravity::<D2> {
             g: glam::DVec2::new(0.0, -9.81),
@@ -102,12 +83,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         terms,
         sim_config(&scene, &scheme),
     )?;
-    let settings = run_settings(
-        &scene,
-        &scheme,
-        sph_core::Term::dt_bound(&sim.terms),
-        Arc::new(AtomicBool::new(false)),
-    );
+    let settings = run_settings(&scene, &scheme, Arc::new(AtomicBool::new(false)));
     let mut integrator = Integrator::<D2>::new(IntegratorKind::Rk4);
     let mut rec = Recorder::default();
     let outcome = run(
@@ -118,7 +94,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &mut rec,
     )?;
 
-    let names: Vec<String> = sph_core::Term::info(&sim.terms)
+    let names: Vec<String> = sph_core::Term::info(&sim.terms, sim.context())
         .into_iter()
         .map(|t| t.name)
         .collect();

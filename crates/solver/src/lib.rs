@@ -41,7 +41,7 @@ pub use simulation::{ShiftingConfig, SimConfig, Simulation, Timers};
 pub use taylor_green::{TaylorGreen, TaylorGreenErrors};
 pub use term_cost::term_costs;
 
-use sph_core::{Dim, Eos, Shaped, Term, TermInfo, D2, D3};
+use sph_core::{BoundCoefficients, Dim, Eos, Shaped, TermInfo, D2, D3};
 use sph_integrators::Integrator;
 use sph_kernels::{CubicSpline, Kernel, KernelKind, QuinticSpline, WendlandC2, WendlandC4};
 use sph_scene::{BodyForce, Scene, SchemeSpec};
@@ -112,6 +112,12 @@ pub fn sim_config<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> SimConfig<D> {
             u_ref: shifting_speed(scene, s.mach),
             dx: scene.dx,
         }),
+        dx: scene.dx,
+        gravity: D::to_xyz(setup::gravity_of::<D>(scene)),
+        bounds: BoundCoefficients {
+            k_alpha: scheme.time_step.k_alpha,
+            k_nu: scheme.time_step.k_nu,
+        },
     }
 }
 
@@ -126,13 +132,9 @@ pub fn shifting_speed(scene: &Scene, mach: Option<f64>) -> f64 {
     }
 }
 
-/// Time-loop settings of a scene and scheme, with the bound of the active terms.
-pub fn run_settings(
-    scene: &Scene,
-    scheme: &SchemeSpec,
-    term_bound: Option<f64>,
-    stop: Arc<AtomicBool>,
-) -> RunSettings {
+/// Time-loop settings of a scene and scheme (the active terms' own bounds come
+/// from the simulation at each step).
+pub fn run_settings(scene: &Scene, scheme: &SchemeSpec, stop: Arc<AtomicBool>) -> RunSettings {
     RunSettings {
         t_end: scene.t_end,
         output_interval: scene.output_interval,
@@ -146,14 +148,13 @@ pub fn run_settings(
             fixed: scheme.time_step.fixed,
             scale: scheme.time_step.scale,
         },
-        term_bound,
         h: smoothing_length(scene),
         c0: scene.fluid.sound_speed.c0(),
         rho0: scene.fluid.rho0,
         density_band: scene.stability.density_band,
         spray_fraction: scene.stability.spray_fraction,
         dx: scene.dx,
-        density_filter: scheme.density_filter.as_ref().map(|f| f.filter()),
+        density_filter: scheme.density_filter,
         stop,
     }
 }
@@ -258,7 +259,7 @@ pub fn resolve<D: Dim, K: Kernel, T: Shaped<D>>(
         integrator: scheme.integrator.name().to_string(),
         evaluations_per_step: scheme.integrator.evaluations_per_step(),
         eos: sim.config.eos,
-        terms: sim.terms.info(),
+        terms: sim.terms.info(sim.context()),
         walls: sim.config.wall.map(|w| {
             TermInfo::new("adami-wall").text(
                 "slip",
@@ -269,10 +270,9 @@ pub fn resolve<D: Dim, K: Kernel, T: Shaped<D>>(
             )
         }),
         time_step: ts,
-        density_filter: scheme.density_filter.as_ref().map(|f| {
-            let (kind, every) = f.filter();
-            TermInfo::new(kind.name()).num("every", every as f64)
-        }),
+        density_filter: scheme
+            .density_filter
+            .map(|f| TermInfo::new(f.name()).num("every", f.every() as f64)),
         shifting: sim.shifting().map(|d| {
             let det = sim.config.shifting.map(|s| s.detection).unwrap_or_default();
             d.info()
@@ -289,7 +289,7 @@ fn run_with<D: Dim, K: Kernel, O: Observer<D> + ?Sized>(
     obs: &mut O,
 ) -> Result<RunReport, String> {
     let mut sim = build::<D, K>(scene, scheme)?;
-    let settings = run_settings(scene, scheme, sim.terms.dt_bound(), stop);
+    let settings = run_settings(scene, scheme, stop);
     let resolved = resolve(scene, scheme, &sim, settings.time_step);
     let probes = ProbeSet::<D>::from_scene(scene);
     let mut integrator = Integrator::<D>::new(scheme.integrator);
@@ -322,12 +322,7 @@ pub fn stepper<D: Dim, K: Kernel>(
     sim: &mut Simulation<D, K, StandardTerms<D>>,
 ) -> impl FnMut(&mut Simulation<D, K, StandardTerms<D>>) {
     use sph_core::System;
-    let settings = run_settings(
-        scene,
-        scheme,
-        sim.terms.dt_bound(),
-        Arc::new(AtomicBool::new(false)),
-    );
+    let settings = run_settings(scene, scheme, Arc::new(AtomicBool::new(false)));
     let mut integrator = Integrator::<D>::new(scheme.integrator);
     sim.evaluate(sph_core::EvalMode::Combined);
     let mut n_steps = 0usize;

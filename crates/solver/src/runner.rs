@@ -81,10 +81,9 @@ pub struct RunSettings {
     pub output_interval: f64,
     /// Interval of particle snapshots.
     pub snapshot_interval: f64,
-    /// Time-step control.
+    /// Time-step control (the terms' own bounds come from the simulation:
+    /// [`Simulation::term_dt_bound`]).
     pub time_step: TimeStep,
-    /// Smallest bound imposed by the terms (viscous, diffusive), if any.
-    pub term_bound: Option<f64>,
     /// Smoothing length.
     pub h: f64,
     /// Reference sound speed.
@@ -99,8 +98,8 @@ pub struct RunSettings {
     pub spray_fraction: f64,
     /// Initial particle spacing Δx (the full support holds its volume over Δx^d).
     pub dx: f64,
-    /// Density re-initialisation and its period in steps, if any.
-    pub density_filter: Option<(sph_diffusion::DensityFilter, usize)>,
+    /// Density re-initialisation (with its period in steps), if any.
+    pub density_filter: Option<sph_diffusion::DensityFilter>,
     /// Set from another thread to stop the run cleanly.
     pub stop: Arc<AtomicBool>,
 }
@@ -397,8 +396,8 @@ pub fn after_step<D: Dim, K: Kernel, T: Shaped<D>>(
     settings: &RunSettings,
     steps: usize,
 ) {
-    if let Some((filter, every)) = settings.density_filter {
-        if steps.is_multiple_of(every.max(1)) {
+    if let Some(filter) = settings.density_filter {
+        if steps.is_multiple_of(filter.every().max(1)) {
             sim.reinitialise_density(filter);
         }
     }
@@ -417,7 +416,7 @@ pub fn time_step<D: Dim, K: Kernel, T: Shaped<D>>(
     if a > 0.0 {
         dt = dt.min(s.time_step.k_a * (s.h / a).sqrt());
     }
-    if let Some(b) = s.term_bound {
+    if let Some(b) = sim.term_dt_bound() {
         dt = dt.min(b);
     }
     if let Some(b) = sim.flow_dt_bound() {

@@ -3,9 +3,9 @@
 use crate::setup::ParticleSet;
 use rayon::prelude::*;
 use sph_core::{
-    fused_visits, permute_in_place, retain_mask, Aux, Derived, Dim, Eos, EquationOfState, EvalMode,
-    Evolved, Fields, Kind, Needs, Parts, RateArray, RatePair, Rates, Shaped, State, System, Term,
-    Vector,
+    fused_visits, permute_in_place, retain_mask, Aux, BoundCoefficients, Context, Derived, Dim,
+    Eos, EquationOfState, EvalMode, Evolved, Fields, Kind, Needs, Parts, RateArray, RatePair,
+    Rates, Shaped, State, System, Term, Vector,
 };
 use sph_kernels::Kernel;
 use sph_neighbours::{BuildError, CellList, Grid};
@@ -36,6 +36,12 @@ pub struct SimConfig<D: Dim> {
     pub skin: f64,
     /// Particle shifting (δ⁺-SPH); `None` for Lagrangian particles.
     pub shifting: Option<ShiftingConfig>,
+    /// Initial particle spacing Δx (read by models through [`Context::dx`]).
+    pub dx: f64,
+    /// Gravity as (x, y, z), for the models that read it ([`Context::gravity`]).
+    pub gravity: [f64; 3],
+    /// Coefficients of the viscous time-step bounds.
+    pub bounds: BoundCoefficients,
 }
 
 /// δ⁺ shifting of a simulation: parameters and the scales the kernel needs.
@@ -93,6 +99,8 @@ pub struct Simulation<D: Dim, K: Kernel, T: Term<D>> {
     pub evaluations: usize,
     /// Phase timers.
     pub timers: Timers,
+    /// What every model shares: from the kernel and `config`.
+    ctx: Context,
     advance: Vec<bool>,
     u_visc: Vec<D::V>,
     derived: Derived,
@@ -168,6 +176,11 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
             h: 0.5 * radius,
         };
         let evolved = terms.evolves();
+        let ctx = Context {
+            gravity: config.gravity,
+            bounds: config.bounds,
+            ..Context::new(kernel.h(), radius, config.eos, config.dx)
+        };
         let mut aux = Aux::<D>::default();
         if needs.any(Needs::RENORMALISATION) {
             aux.lambda = vec![1.0; n];
@@ -208,6 +221,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
             cells: CellList::new(grid, radius, skin),
             evaluations: 0,
             timers: Timers::default(),
+            ctx,
             advance,
             rates: {
                 let mut r = RateArray::new(evolved);
@@ -261,6 +275,17 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
     /// Fields this term set integrates.
     pub fn evolved(&self) -> Evolved {
         self.evolved
+    }
+
+    /// What every model of the run shares (h, the kernel's support, c0, ρ0, the
+    /// equation of state, Δx, gravity, the bound coefficients).
+    pub fn context(&self) -> &Context {
+        &self.ctx
+    }
+
+    /// The smallest time-step bound the terms impose (viscous, diffusive), if any.
+    pub fn term_dt_bound(&self) -> Option<f64> {
+        self.terms.dt_bound(&self.ctx)
     }
 
     /// Declares the size of the step about to be taken (read by terms through
@@ -451,6 +476,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
             near_fluid: &self.near_fluid,
             t: self.t,
             dt: self.dt,
+            ctx: self.ctx,
         }
     }
 

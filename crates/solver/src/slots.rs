@@ -1,58 +1,19 @@
 //! The preset term set: slots switched on or off per run. Through [`Shaped`] the
 //! fused pair loop is compiled for the active slots only (one instantiation per
 //! on/off shape), so a switched-off slot costs nothing in the loop; within a slot
-//! that is on, an enum selects the model.
+//! that is on, an enum of the family's models (`sph_scene::DensityDiffusion`,
+//! `sph_scene::NumericalViscosity`) selects the model.
 
 use sph_core::{
-    enum_term, Dim, EvalMode, Evolved, Fields, Needs, PairGeom, Rates, ShapeVisitor, Shaped, Term,
+    Context, Dim, EvalMode, Evolved, Fields, Needs, PairGeom, Rates, ShapeVisitor, Shaped, Term,
     TermInfo,
 };
-use sph_diffusion::{
-    AcousticDamper, Antuono, DeltaSphViscosity, Edac, FatehiManzari, Ferrari, Fourtakas, Green,
-    MolteniColagrossi, Xsph,
-};
-use sph_riemann::RiemannSph;
-use sph_shifting::{LesDiffusion, LesViscosity, QuasiLagrangian};
+use sph_diffusion::{AcousticDamper, Xsph};
+pub use sph_scene::{DensityDiffusion, NumericalViscosity};
+use sph_shifting::QuasiLagrangian;
 use sph_terms::{
-    ArtificialViscosity, CentralForce, Continuity, Gravity, MorrisViscosity, PressureGradient,
-    VelocityRelaxation,
+    CentralForce, Continuity, Gravity, MorrisViscosity, PressureGradient, VelocityRelaxation,
 };
-
-enum_term!(
-    /// Numerical viscosity in the momentum equation.
-    pub NumericalViscosity {
-        /// Monaghan–Gingold (approaching pairs only).
-        MonaghanGingold(ArtificialViscosity),
-        /// The δ-SPH form (every pair).
-        DeltaSph(DeltaSphViscosity),
-        /// δ-LES-SPH Smagorinsky eddy viscosity.
-        Les(LesViscosity),
-    }
-);
-
-enum_term!(
-    /// Diffusion in the continuity equation (or, for EDAC, the pressure equation).
-    pub DensityDiffusion {
-        /// Molteni & Colagrossi 2009.
-        Molteni(MolteniColagrossi),
-        /// Ferrari et al. 2009.
-        Ferrari(Ferrari),
-        /// Antuono et al. (δ-SPH).
-        Antuono(Antuono),
-        /// Green, Vacondio & Peiró 2019.
-        Green(Green),
-        /// Fatehi & Manzari 2012.
-        FatehiManzari(FatehiManzari),
-        /// Fourtakas et al. 2019 (inner or full).
-        Fourtakas(Fourtakas),
-        /// EDAC: pressure equation with damping (Ramachandran & Puri 2019).
-        Edac(Edac),
-        /// δ-LES-SPH: coefficient from the velocity gradients.
-        Les(LesDiffusion),
-        /// Riemann-solver SPH: the Θ^ρ and Θ^u fluxes (density and momentum).
-        Riemann(RiemannSph),
-    }
-);
 
 /// The term set of the scheme presets.
 #[derive(Copy, Clone, Debug)]
@@ -130,8 +91,8 @@ impl<D: Dim> Term<D> for StandardTerms<D> {
     fn particle(&self, f: &Fields<'_, D>, i: usize, acc: &mut Rates<D>) {
         self.tuple().particle(f, i, acc)
     }
-    fn dt_bound(&self) -> Option<f64> {
-        self.tuple().dt_bound()
+    fn dt_bound(&self, ctx: &Context) -> Option<f64> {
+        self.tuple().dt_bound(ctx)
     }
     fn has_flow_bound(&self) -> bool {
         self.tuple().has_flow_bound()
@@ -139,8 +100,8 @@ impl<D: Dim> Term<D> for StandardTerms<D> {
     fn flow_dt_rate(&self, f: &Fields<'_, D>, g: &PairGeom<D>) -> f64 {
         self.tuple().flow_dt_rate(f, g)
     }
-    fn info(&self) -> Vec<TermInfo> {
-        self.tuple().info()
+    fn info(&self, ctx: &Context) -> Vec<TermInfo> {
+        self.tuple().info(ctx)
     }
     fn pair_mode(
         &self,
@@ -211,13 +172,13 @@ impl<D: Dim> Shaped<D> for StandardTerms<D> {
                 // combined mode only, to bound the code it adds.
                 if v.is_combined() {
                     match d {
-                        DensityDiffusion::Molteni(m) => {
+                        DensityDiffusion::MolteniColagrossi(m) => {
                             return v.visit_combined(&(c, p, a, m, g, cf))
                         }
                         DensityDiffusion::Ferrari(m) => {
                             return v.visit_combined(&(c, p, a, m, g, cf))
                         }
-                        DensityDiffusion::Fourtakas(m) => {
+                        DensityDiffusion::Fourtakas(m) | DensityDiffusion::FourtakasFull(m) => {
                             return v.visit_combined(&(c, p, a, m, g, cf))
                         }
                         _ => {}

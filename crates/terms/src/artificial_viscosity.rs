@@ -13,31 +13,29 @@
 
 use sph_core::term::eta2;
 use sph_core::{
-    Dim, Eos, EquationOfState, Fields, PairGeom, Rates, Term, TermClass, TermInfo, Vector,
+    model, Context, Dim, Fields, Model, PairGeom, ParamError, Rates, Term, TermClass, TermInfo,
+    Vector,
 };
 
 /// Monaghan–Gingold artificial viscosity with coefficient α.
-#[derive(Copy, Clone, Debug)]
+///
+/// h and the bound's c0 and K_α come from the run's [`Context`]; a scheme file
+/// selects it as `artificial_viscosity: (alpha: 0.02)`.
+#[derive(Copy, Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ArtificialViscosity {
     /// Dimensionless coefficient α.
     pub alpha: f64,
-    /// Smoothing length h.
-    pub h: f64,
-    /// Equation of state (sound speeds).
-    pub eos: Eos,
-    /// K_α of the time-step bound Δt_v = (K_α/α) h/c0.
-    pub k_alpha: f64,
 }
 
-impl ArtificialViscosity {
-    /// Coefficient α for smoothing length h, with the seed's time-step coefficient K_α = 1.
-    pub fn new(alpha: f64, h: f64, eos: Eos) -> Self {
-        ArtificialViscosity {
-            alpha,
-            h,
-            eos,
-            k_alpha: 1.0,
-        }
+impl Model for ArtificialViscosity {
+    fn check(&self) -> Vec<ParamError> {
+        model::non_negative(self.alpha, "alpha", "α")
+            .into_iter()
+            .collect()
+    }
+    fn is_on(&self) -> bool {
+        self.alpha > 0.0
     }
 }
 
@@ -52,7 +50,8 @@ impl ArtificialViscosity {
         let ur = u_ij.dot(g.r_ij).min(0.0);
         let c_bar = 0.5 * (f.c(i) + f.c(j));
         let rho_bar = 0.5 * (f.rho[i] + f.rho[j]);
-        -self.alpha * c_bar * self.h * ur / ((g.r2 + eta2(self.h)) * rho_bar)
+        let h = f.ctx.h;
+        -self.alpha * c_bar * h * ur / ((g.r2 + eta2(h)) * rho_bar)
     }
 }
 
@@ -78,10 +77,10 @@ impl<D: Dim> Term<D> for ArtificialViscosity {
         acc_i.du -= g.grad_w * (f.m[g.j] * pi);
         acc_j.du += g.grad_w * (f.m[g.i] * pi);
     }
-    fn dt_bound(&self) -> Option<f64> {
-        (self.alpha > 0.0).then(|| self.k_alpha * self.h / (self.alpha * self.eos.c0()))
+    fn dt_bound(&self, ctx: &Context) -> Option<f64> {
+        (self.alpha > 0.0).then(|| ctx.bounds.k_alpha * ctx.h / (self.alpha * ctx.c0))
     }
-    fn info(&self) -> Vec<TermInfo> {
+    fn info(&self, _ctx: &sph_core::Context) -> Vec<TermInfo> {
         vec![TermInfo::new("artificial-viscosity").num("alpha", self.alpha)]
     }
 }

@@ -23,7 +23,7 @@ impl<D: Dim> Term<D> for CentralForce<D> {
     fn particle(&self, f: &Fields<'_, D>, i: usize, acc: &mut Rates<D>) {
         acc.du -= (f.x[i] - self.centre) * (self.omega * self.omega);
     }
-    fn info(&self) -> Vec<TermInfo> {
+    fn info(&self, _ctx: &sph_core::Context) -> Vec<TermInfo> {
         vec![TermInfo::new("central-force")
             .vec("centre", (0..D::N).map(|k| self.centre.get(k)).collect())
             .num("omega", self.omega)]

@@ -39,7 +39,7 @@ impl<D: Dim> Term<D> for Continuity {
         acc_i.drho -= f.rho[g.i] * d * f.vol(g.j);
         acc_j.drho -= f.rho[g.j] * d * f.vol(g.i);
     }
-    fn info(&self) -> Vec<TermInfo> {
+    fn info(&self, _ctx: &sph_core::Context) -> Vec<TermInfo> {
         vec![TermInfo::new("continuity")]
     }
 }

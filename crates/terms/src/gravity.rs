@@ -14,7 +14,7 @@ impl<D: Dim> Term<D> for Gravity<D> {
     fn particle(&self, _f: &Fields<'_, D>, _i: usize, acc: &mut Rates<D>) {
         acc.du += self.g;
     }
-    fn info(&self) -> Vec<TermInfo> {
+    fn info(&self, _ctx: &sph_core::Context) -> Vec<TermInfo> {
         vec![TermInfo::new("gravity").vec("g", (0..D::N).map(|k| self.g.get(k)).collect())]
     }
 }

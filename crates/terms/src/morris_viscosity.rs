@@ -9,17 +9,14 @@
 //! incompressible flows using SPH", J. Comput. Phys. 136 (1997) 214–226.
 
 use sph_core::term::eta2;
-use sph_core::{Dim, Fields, PairGeom, Rates, Term, TermInfo, Vector};
+use sph_core::{Context, Dim, Fields, PairGeom, Rates, Term, TermInfo, Vector};
 
 /// Morris et al. (1997) laminar viscosity with kinematic viscosity ν.
 #[derive(Copy, Clone, Debug)]
 pub struct MorrisViscosity {
-    /// Kinematic viscosity ν.
+    /// Kinematic viscosity ν (the fluid's; h and the bound's K_ν come from the
+    /// run's [`Context`]).
     pub nu: f64,
-    /// Smoothing length h.
-    pub h: f64,
-    /// Time-step coefficient K_ν of Δt_v = K_ν h²/ν.
-    pub k_nu: f64,
 }
 
 impl MorrisViscosity {
@@ -28,7 +25,7 @@ impl MorrisViscosity {
     fn factor<D: Dim>(&self, f: &Fields<'_, D>, g: &PairGeom<D>) -> f64 {
         let (i, j) = (g.i, g.j);
         let mu = self.nu * (f.rho[i] + f.rho[j]) / (f.rho[i] * f.rho[j]);
-        mu * g.r_ij.dot(g.grad_w) / (g.r2 + eta2(self.h))
+        mu * g.r_ij.dot(g.grad_w) / (g.r2 + eta2(f.ctx.h))
     }
 }
 
@@ -53,10 +50,10 @@ impl<D: Dim> Term<D> for MorrisViscosity {
         acc_i.du += u_ij * f.m[j];
         acc_j.du -= u_ij * f.m[i];
     }
-    fn dt_bound(&self) -> Option<f64> {
-        (self.nu > 0.0).then(|| self.k_nu * self.h * self.h / self.nu)
+    fn dt_bound(&self, ctx: &Context) -> Option<f64> {
+        (self.nu > 0.0).then(|| ctx.bounds.k_nu * ctx.h * ctx.h / self.nu)
     }
-    fn info(&self) -> Vec<TermInfo> {
+    fn info(&self, _ctx: &sph_core::Context) -> Vec<TermInfo> {
         vec![TermInfo::new("morris-viscosity").num("nu", self.nu)]
     }
 }

@@ -132,7 +132,7 @@ impl<D: Dim> Term<D> for PressureGradient {
         acc_i.du -= g.grad_w * ci;
         acc_j.du += g.grad_w * cj;
     }
-    fn info(&self) -> Vec<TermInfo> {
+    fn info(&self, _ctx: &sph_core::Context) -> Vec<TermInfo> {
         let form = match self.form {
             PressureForm::Symmetric => "symmetric",
             PressureForm::Sum => "sum",

@@ -39,10 +39,10 @@ impl<D: Dim> Term<D> for VelocityRelaxation<D> {
             acc.du += (self.velocity - f.u[i]) * (1.0 / self.time);
         }
     }
-    fn dt_bound(&self) -> Option<f64> {
+    fn dt_bound(&self, _ctx: &sph_core::Context) -> Option<f64> {
         Some(self.time)
     }
-    fn info(&self) -> Vec<TermInfo> {
+    fn info(&self, _ctx: &sph_core::Context) -> Vec<TermInfo> {
         let v = |x: D::V| (0..D::N).map(|k| x.get(k)).collect();
         vec![TermInfo::new("velocity-relaxation")
             .vec("min", v(self.min))

@@ -3,7 +3,9 @@
 
 use glam::DVec2;
 use proptest::prelude::*;
-use sph_core::{Aux, Derived, Eos, EquationOfState, Fields, Kind, LinearEos, Matrix, Needs, D2};
+use sph_core::{
+    Aux, Context, Derived, Eos, EquationOfState, Fields, Kind, LinearEos, Matrix, Needs, D2,
+};
 use sph_kernels::{Kernel, WendlandC2};
 use sph_neighbours::{CellList, Grid};
 use sph_terms::{AdamiWall, Renormalisation, RenormalisationOut, WallSlip, WallState};
@@ -17,7 +19,14 @@ struct Set {
     kind: Vec<Kind>,
 }
 
-fn fields<'a>(s: &'a Set, aux: &'a Aux<D2>, derived: &'a mut Derived) -> Fields<'a, D2> {
+/// The fields of `s` for the kernel `k` (spacing `dx`).
+fn fields<'a>(
+    s: &'a Set,
+    aux: &'a Aux<D2>,
+    derived: &'a mut Derived,
+    k: &WendlandC2,
+    dx: f64,
+) -> Fields<'a, D2> {
     let eos = Eos::Linear(LinearEos {
         rho0: 1000.0,
         c0: 20.0,
@@ -37,6 +46,7 @@ fn fields<'a>(s: &'a Set, aux: &'a Aux<D2>, derived: &'a mut Derived) -> Fields<
         near_fluid: &[],
         t: 0.0,
         dt: 0.0,
+        ctx: Context::new(k.h(), k.radius(), eos, dx),
     }
 }
 
@@ -68,7 +78,7 @@ proptest! {
         let aux = Aux::default();
         let pass = Renormalisation { needs: Needs::GRAD_RHO.union(Needs::GRAD_P).union(Needs::GRAD_U) };
         let mut out = vec![RenormalisationOut::<D2>::default(); s.x.len()];
-        cl.run_pass(&k, &fields(&s, &aux, &mut Derived::default()), &pass, &mut out);
+        cl.run_pass(&k, &fields(&s, &aux, &mut Derived::default(), &k, dx), &pass, &mut out);
         let mut checked = 0;
         for (i, o) in out.iter().enumerate() {
             let inner = s.x[i].min_element() > 2.0 * h && s.x[i].max_element() < 1.0 - 2.0 * h;
@@ -141,7 +151,7 @@ fn wall_extrapolation_reproduces_hydrostatic_pressure() {
     };
     let mut out = vec![WallState::<D2>::default(); s.x.len()];
     let mut derived = Derived::default();
-    let f = fields(&s, &aux, &mut derived);
+    let f = fields(&s, &aux, &mut derived, &k, dx);
     cl.run_pass(&k, &f, &pass, &mut out);
     // Skipping the wall particles with no fluid particle within reach (as the
     // solver marks them from its Verlet list) changes no output bit.
@@ -239,7 +249,7 @@ fn ghost_velocity_is_no_slip_or_free_slip() {
         let mut out = vec![WallState::<D2>::default(); s.x.len()];
         cl.run_pass(
             &k,
-            &fields(&s, &aux, &mut Derived::default()),
+            &fields(&s, &aux, &mut Derived::default(), &k, dx),
             &pass,
             &mut out,
         );

@@ -118,8 +118,10 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         out.resize(self.len(), 0.0);
         let f = self.fields();
         match filter {
-            DensityFilter::Shepard => self.cells.run_pass(&self.kernel, &f, &Shepard, &mut out),
-            DensityFilter::Mls => self.cells.run_pass(&self.kernel, &f, &Mls, &mut out),
+            DensityFilter::Shepard { .. } => {
+                self.cells.run_pass(&self.kernel, &f, &Shepard, &mut out)
+            }
+            DensityFilter::Mls { .. } => self.cells.run_pass(&self.kernel, &f, &Mls, &mut out),
         }
         let kind = &self.kind;
         self.state

@@ -53,6 +53,10 @@ fn config(periodic: bool) -> SimConfig<D2> {
         wall: None,
         skin: 0.0,
         shifting: None,
+        // No term of these tests reads Δx.
+        dx: H / 1.5,
+        gravity: [0.0; 3],
+        bounds: Default::default(),
     }
 }
 
@@ -97,12 +101,8 @@ fn all_terms(form: PressureForm) -> impl Shaped<D2> {
             form,
             ..Default::default()
         },
-        ArtificialViscosity::new(0.1, H, eos()),
-        MorrisViscosity {
-            nu: 1e-2,
-            h: H,
-            k_nu: 0.125,
-        },
+        ArtificialViscosity { alpha: 0.1 },
+        MorrisViscosity { nu: 1e-2 },
     )
 }
 
@@ -121,7 +121,7 @@ proptest! {
 
     #[test]
     fn angular_momentum_is_conserved_by_central_terms(j in jitters(16)) {
-        let terms = (PressureGradient::default(), ArtificialViscosity::new(0.1, H, eos()));
+        let terms = (PressureGradient::default(), ArtificialViscosity { alpha: 0.1 });
         let set = particles(j, 16);
         let (f, x, _, _) = rates(set, terms, false);
         let torque: f64 = f.iter().zip(&x).map(|(fi, xi)| xi.perp_dot(*fi)).sum();
@@ -147,15 +147,7 @@ fn laminar_viscosity_is_not_central() {
             )
         })
         .collect();
-    let (f, x, _, _) = rates(
-        particles(j, 16),
-        (MorrisViscosity {
-            nu: 1e-2,
-            h: H,
-            k_nu: 0.125,
-        },),
-        false,
-    );
+    let (f, x, _, _) = rates(particles(j, 16), (MorrisViscosity { nu: 1e-2 },), false);
     let torque: f64 = f.iter().zip(&x).map(|(fi, xi)| xi.perp_dot(*fi)).sum();
     let scale: f64 = f
         .iter()

@@ -31,22 +31,12 @@ fn budget<T: Shaped<D2>>(s: &Simulation<D2, WendlandC2, T>) -> (f64, f64, f64) {
 }
 
 fn fourtakas(full: bool) -> Fourtakas {
-    Fourtakas {
-        delta: 0.1,
-        h: H,
-        c0: C0,
-        g: G,
-        eos: eos(),
-        full,
-    }
+    Fourtakas { delta: 0.1, full }
 }
 
 fn green() -> Green {
     Green {
         limiter: Limiter::VanAlbada,
-        h: H,
-        c0: C0,
-        radius: 2.0 * H,
     }
 }
 
@@ -85,17 +75,17 @@ proptest! {
     fn diffusion_conserves_volume_and_momentum(j in jitter(16), walls in any::<bool>()) {
         let noisy = |_: DVec2, r: f64| 1000.0 * (1.0 + 0.01 * r);
         let s = || set(&j, 16, walls, noisy);
-        conserves("molteni", s(), (MolteniColagrossi { xi: 0.1, h: H, c0: C0 },), walls)?;
-        conserves("ferrari", s(), (Ferrari { h: H, c0: C0, radius: 2.0 * H },), walls)?;
-        conserves("antuono", s(), (Antuono { delta: 0.1, h: H, c0: C0 },), walls)?;
+        conserves("molteni", s(), (MolteniColagrossi { xi: 0.1 },), walls)?;
+        conserves("ferrari", s(), (Ferrari,), walls)?;
+        conserves("antuono", s(), (Antuono { delta: 0.1 },), walls)?;
         conserves("green", s(), (green(),), walls)?;
-        conserves("fatehi", s(), (FatehiManzari { beta: 1.0, h: H, c0: C0 },), walls)?;
+        conserves("fatehi", s(), (FatehiManzari { beta: 1.0 },), walls)?;
         conserves("fourtakas", s(), (fourtakas(false),), walls)?;
         // The full Fourtakas variant and EDAC's damping also exchange with the (fixed)
         // walls by design: the fluid sum is zero only without walls.
         if !walls {
             conserves("fourtakas-full", s(), (fourtakas(true),), walls)?;
-            conserves("edac", s(), (EdacDamping { alpha: 0.5, h: H, c0: C0 },), walls)?;
+            conserves("edac", s(), (EdacDamping { alpha: 0.5 },), walls)?;
         }
     }
 
@@ -117,8 +107,8 @@ proptest! {
     #[test]
     fn antuono_vanishes_on_a_linear_field_molteni_does_not(j in jitter(20), a in -50.0f64..50.0, b in 10.0f64..50.0) {
         let linear = |x: DVec2, _: f64| 1000.0 + a * (x.x - 0.5) + b * x.y;
-        let terms_a = (Antuono { delta: 0.1, h: H, c0: C0 },);
-        let terms_m = (MolteniColagrossi { xi: 0.1, h: H, c0: C0 },);
+        let terms_a = (Antuono { delta: 0.1 },);
+        let terms_m = (MolteniColagrossi { xi: 0.1 },);
         // A free cloud: the field is linear across every pair, and the renormalised
         // gradient is exact wherever L is invertible, edges included.
         let sa = sim_in(set(&j, 20, false, linear), terms_a, false, true);
@@ -138,7 +128,7 @@ proptest! {
         prop_assert!(max_a <= 1e-9 * scale, "Antuono: |D| = {max_a} (scale {scale})");
         // The Green and Fatehi–Manzari terms share the correction (on ρ, on p = c0²(ρ − ρ0)).
         let sg = sim_in(set(&j, 20, false, linear), (green(),), false, true);
-        let sf = sim_in(set(&j, 20, false, linear), (FatehiManzari { beta: 1.0, h: H, c0: C0 },), false, true);
+        let sf = sim_in(set(&j, 20, false, linear), (FatehiManzari { beta: 1.0 },), false, true);
         let scale_f = DT * C0 * C0 * (a.abs() + b.abs()) / H;
         for i in 0..sg.len() {
             if sg.aux.lambda[i] > 0.3 {
@@ -154,7 +144,7 @@ proptest! {
         // ρ = ρ0 + ρ0 g (H − y)/c0²: the hydrostatic density of the linear law.
         let hydro = |x: DVec2, _: f64| 1000.0 * (1.0 + 9.81 * (1.0 - x.y) / (C0 * C0));
         let sf = sim_in(set(&j, 20, false, hydro), (fourtakas(false),), false, true);
-        let sm = sim_in(set(&j, 20, false, hydro), (MolteniColagrossi { xi: 0.1, h: H, c0: C0 },), false, true);
+        let sm = sim_in(set(&j, 20, false, hydro), (MolteniColagrossi { xi: 0.1 },), false, true);
         let scale = 0.1 * H * C0 * 1000.0 * 9.81 / (C0 * C0) / H;
         let (mut max_f, mut max_m) = (0.0f64, 0.0f64);
         for i in 0..sf.len() {

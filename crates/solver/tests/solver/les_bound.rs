@@ -24,18 +24,14 @@ const SHEAR: f64 = 2.0;
 fn viscosity() -> LesViscosity {
     LesViscosity {
         cs: 0.12,
-        l: DX,
-        rho0: 1000.0,
-        h: H,
-        k_nu: 0.125,
+        l_over_dx: 1.0,
     }
 }
 
 fn diffusion() -> LesDiffusion {
     LesDiffusion {
         c_delta: 6.0,
-        l: DX,
-        h: H,
+        l_over_dx: 1.0,
         k_delta: 0.25,
     }
 }
@@ -58,12 +54,12 @@ fn uniform_shear_gives_the_particle_bound_of_each_term() {
     for &d in &s.aux.strain {
         assert_relative_eq!(d, SHEAR, max_relative = 1e-10);
     }
-    let expected = v.k_nu * H * H / ((v.cs * v.l).powi(2) * SHEAR);
+    let expected = 0.125 * H * H / ((v.cs * DX).powi(2) * SHEAR);
     assert_relative_eq!(s.flow_dt_bound().unwrap(), expected, max_relative = 1e-10);
 
     let d = diffusion();
     let mut s = sheared((Continuity, d));
-    let expected = d.k_delta * H * H / ((d.c_delta * d.l).powi(2) * SHEAR);
+    let expected = d.k_delta * H * H / ((d.c_delta * DX).powi(2) * SHEAR);
     assert_relative_eq!(s.flow_dt_bound().unwrap(), expected, max_relative = 1e-10);
 
     // Both: the smaller of the two.
@@ -79,7 +75,7 @@ fn one_strained_particle_bounds_the_step_through_its_pairs() {
     for (k, e) in s.aux.strain.iter_mut().enumerate() {
         *e = if k == outlier { 40.0 } else { 1.0 };
     }
-    let c = (d.c_delta * d.l).powi(2);
+    let c = (d.c_delta * DX).powi(2);
     let pair = 2.0 * 40.0 / 41.0;
     let expected = d.k_delta * H * H / (c * pair);
     // The largest particle value would give a bound 40/(80/41) ≈ 20 times smaller.

@@ -26,19 +26,11 @@ fn riemann(reconstruction: Reconstruction, low_dissipation: Option<f64>) -> Riem
     RiemannSph {
         reconstruction,
         low_dissipation,
-        h: H,
-        c0: C0,
-        radius: 2.0 * H,
     }
 }
 
 fn damper() -> AcousticDamper {
-    AcousticDamper {
-        alpha2: 0.5,
-        h: H,
-        c0: C0,
-        rho0: 1000.0,
-    }
+    AcousticDamper { alpha2: 0.5 }
 }
 
 /// Sets density (and the pressure of the equation of state) and velocity of the fluid.
@@ -235,11 +227,11 @@ fn acoustic_damper_rate_stays_under_its_time_step_bound() {
             }
         }
     }
-    let unit = d.alpha2 * d.c0 / d.h;
+    let unit = d.alpha2 * C0 / H;
     assert!(
         peak > 1.0 * unit && peak < 1.3 * unit,
         "peak rate {} α₂c0/h",
         peak / unit
     );
-    assert!(peak * sph_diffusion::K_AD * d.h / (d.alpha2 * d.c0) < 2.0);
+    assert!(peak * sph_diffusion::K_AD * H / (d.alpha2 * C0) < 2.0);
 }

@@ -76,6 +76,9 @@ pub(crate) fn config(surface: bool, shifting: bool) -> SimConfig<D2> {
             u_ref: U,
             dx: DX,
         }),
+        dx: DX,
+        gravity: [0.0; 3],
+        bounds: Default::default(),
     }
 }
 

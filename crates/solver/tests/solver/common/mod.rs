@@ -57,6 +57,11 @@ pub fn set(
     s
 }
 
+/// The lattice spacing of a set from its first particle (m = ρ Δx²).
+pub fn spacing(s: &ParticleSet<D2>) -> f64 {
+    (s.state.m[0] / s.state.rho[0]).sqrt()
+}
+
 /// Periodic in x (and in y without walls), or a free cloud when `free`.
 pub fn sim_in<T: Shaped<D2>>(
     s: ParticleSet<D2>,
@@ -72,6 +77,9 @@ pub fn sim_in<T: Shaped<D2>>(
         wall: None,
         skin: 0.0,
         shifting: None,
+        dx: spacing(&s),
+        gravity: G,
+        bounds: Default::default(),
     };
     if free {
         let mut sim = Simulation::new(s, WendlandC2::new(H, 2), terms, cfg).unwrap();
@@ -100,6 +108,9 @@ pub fn sim<T: Shaped<D2>>(
         }),
         skin: 0.0,
         shifting: None,
+        dx: spacing(&s),
+        gravity: G,
+        bounds: Default::default(),
     };
     let cfg = if walls {
         cfg
