@@ -38,7 +38,7 @@ pub struct BenchArgs {
     #[arg(long)]
     pub json: bool,
     /// Time the host's reference loop (a balanced 21-neighbour gather with no SPH,
-    /// `sph_solver::host_reference`) on each pool right before and after every
+    /// `sph_bench::host_reference`) on each pool right before and after every
     /// timing, and print its two-thread efficiency per round beside the step's:
     /// on a shared virtual machine, what the host gave two threads at that moment.
     #[arg(long)]
@@ -88,7 +88,7 @@ pub fn bench(a: BenchArgs) -> ExitCode {
         if compare && !a.json {
             eprintln!("timing {name} ...");
         }
-        match sph_solver::bench_scene_rounds(
+        match sph_bench::bench_scene_rounds(
             &scene,
             &scheme,
             a.warmup,
@@ -104,7 +104,7 @@ pub fn bench(a: BenchArgs) -> ExitCode {
             }
         }
         if a.terms {
-            match sph_solver::term_costs(&scene, &scheme, 0.3, 7, threads[0]) {
+            match sph_bench::term_costs(&scene, &scheme, 0.3, 7, threads[0]) {
                 Ok(t) => shares.push((scheme.name.clone(), t)),
                 Err(e) => {
                     eprintln!("error: {name}: {e}");
@@ -159,17 +159,17 @@ pub fn bench(a: BenchArgs) -> ExitCode {
 const BASELINE: &str = "plain-wcsph";
 
 /// Seconds per particle-step of `r` over those of the baseline `b`.
-fn relative_step_cost(r: &sph_solver::BenchResult, b: &sph_solver::BenchResult) -> f64 {
+fn relative_step_cost(r: &sph_bench::BenchResult, b: &sph_bench::BenchResult) -> f64 {
     b.particle_steps_per_second / r.particle_steps_per_second
 }
 
 /// Wall seconds per simulated second of `r` over those of `b` (counts the larger
 /// steps RK4 with frozen diffusion takes).
-fn relative_time_cost(r: &sph_solver::BenchResult, b: &sph_solver::BenchResult) -> f64 {
+fn relative_time_cost(r: &sph_bench::BenchResult, b: &sph_bench::BenchResult) -> f64 {
     (r.seconds / r.simulated_span) / (b.seconds / b.simulated_span)
 }
 
-type Rows = Vec<(usize, sph_solver::BenchResult)>;
+type Rows = Vec<(usize, sph_bench::BenchResult)>;
 
 fn print_comparison(all: &[(String, String, Rows)], steps: usize, warmup: f64) {
     let (scene, _, base) = &all[0];
@@ -208,14 +208,14 @@ fn print_comparison(all: &[(String, String, Rows)], steps: usize, warmup: f64) {
 }
 
 /// The steal column: per cent of the timed threads' wall time the host took.
-fn steal_percent(r: &sph_solver::BenchResult) -> String {
+fn steal_percent(r: &sph_bench::BenchResult) -> String {
     r.steal_fraction
         .map_or("n/a".to_string(), |f| format!("{:.1}", 100.0 * f))
 }
 
 /// A line under the table when the host of this virtual machine took more than
 /// [`STEAL_WARNING`] of a timing's CPU time.
-fn warn_steal<'a>(rows: impl Iterator<Item = &'a (usize, sph_solver::BenchResult)>) {
+fn warn_steal<'a>(rows: impl Iterator<Item = &'a (usize, sph_bench::BenchResult)>) {
     let worst = rows
         .filter_map(|(_, r)| r.steal_fraction)
         .fold(0.0f64, f64::max);
@@ -327,12 +327,7 @@ const HOST_FULL: f64 = 0.9;
 
 /// Per round, the step's efficiency from `t1` to `tn` threads and the host
 /// reference loop's, timed beside it (`sph bench --reference`).
-fn print_reference(
-    t1: usize,
-    r1: &sph_solver::BenchResult,
-    tn: usize,
-    rn: &sph_solver::BenchResult,
-) {
+fn print_reference(t1: usize, r1: &sph_bench::BenchResult, tn: usize, rn: &sph_bench::BenchResult) {
     let (a, b) = (&r1.round_reference_seconds, &rn.round_reference_seconds);
     if a.is_empty() || a.len() != b.len() {
         return;
@@ -354,7 +349,7 @@ fn print_reference(
     println!(
         "efficiency {t1} → {tn} threads per round, in %: the step {}; the host reference ({} items of a 21-neighbour gather, no SPH, timed before and after each timing) {}",
         percent(&step),
-        sph_solver::REFERENCE_ITEMS,
+        sph_bench::REFERENCE_ITEMS,
         percent(&host)
     );
     let full: Vec<f64> = step

@@ -188,7 +188,7 @@ fn run_one(case: &Case, job: &Job, threads: usize, stop: Arc<AtomicBool>, p: &At
 }
 
 /// Fills each finished row's per-term cost share by knock-out timings of its job
-/// (`sph_solver::term_costs`), one job at a time on `threads` threads, so that the
+/// (`sph_bench::term_costs`), one job at a time on `threads` threads, so that the
 /// timings do not share the cores with each other; stops early when `stop` is set.
 /// Rows that did not finish are skipped: their scheme may blow up within the
 /// timed steps, which the timings do not watch for.
@@ -204,7 +204,7 @@ pub fn time_terms(jobs: &[Job], rows: &mut [RunRow], threads: usize, stop: &Atom
             continue;
         }
         if let Ok(t) = pool.install(|| {
-            sph_solver::term_costs(&job.scene, &job.scheme, TERM_TIMING_SECONDS, 5, threads)
+            sph_bench::term_costs(&job.scene, &job.scheme, TERM_TIMING_SECONDS, 5, threads)
         }) {
             row.term_share = t;
         }

@@ -190,3 +190,14 @@ tuple_term!(A 0, B 1, C 2, E 3, F 4, G 5, H 6);
 tuple_term!(A 0, B 1, C 2, E 3, F 4, G 5, H 6, I 7);
 tuple_term!(A 0, B 1, C 2, E 3, F 4, G 5, H 6, I 7, J 8);
 tuple_term!(A 0, B 1, C 2, E 3, F 4, G 5, H 6, I 7, J 8, K 9);
+
+// A reference to a term is the term: how a composition borrows the terms it
+// adds to (`(&standard, &extra)` is a tuple of terms).
+crate::term_as!([T: Term<D> + ?Sized] &T, |m| **m);
+
+/// No term: the start of a composition that terms are added to.
+impl<D: Dim> Term<D> for () {
+    fn info(&self, _ctx: &Context) -> Vec<TermInfo> {
+        Vec::new()
+    }
+}

@@ -60,3 +60,29 @@ pub trait Model {
         None
     }
 }
+
+/// Implements [`Model`] for a model with one coefficient, checked ≥ 0, that
+/// switches the model off at zero: `coefficient_model!(Antuono, delta, "δ");`.
+/// With `sweep` after the symbol, the coefficient is the one a stability sweep
+/// varies ([`Model::strength_mut`]).
+#[macro_export]
+macro_rules! coefficient_model {
+    ($t:ty, $field:ident, $symbol:literal $(, $sweep:ident)?) => {
+        impl $crate::Model for $t {
+            fn check(&self) -> Vec<$crate::ParamError> {
+                $crate::model::non_negative(self.$field, stringify!($field), $symbol)
+                    .into_iter()
+                    .collect()
+            }
+            fn is_on(&self) -> bool {
+                self.$field > 0.0
+            }
+            $(
+                fn strength_mut(&mut self) -> Option<&mut f64> {
+                    let _ = stringify!($sweep);
+                    Some(&mut self.$field)
+                }
+            )?
+        }
+    };
+}

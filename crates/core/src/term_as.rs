@@ -2,12 +2,14 @@
 
 /// Implements [`crate::Term`] for a model whose terms are a composition built from
 /// its parameters (a tuple, usually), every method delegating to that
-/// composition: `term_as!(Edac, |m| (EdacPressure, EdacDamping { alpha: m.alpha }));`.
-/// Building the composition is free in the pair loop (it is inlined).
+/// composition: `term_as!([] Edac, |m| (EdacPressure, EdacDamping { alpha: m.alpha }));`.
+/// The brackets hold the impl's generic parameters besides the dimension `D`
+/// (`[X: Term<D>] WithTerms<D, X>`). Building the composition is free in the
+/// pair loop (it is inlined).
 #[macro_export]
 macro_rules! term_as {
-    ($t:ty, |$m:ident| $inner:expr) => {
-        impl<D: $crate::Dim> $crate::Term<D> for $t {
+    ([$($g:tt)*] $t:ty, |$m:ident| $inner:expr) => {
+        impl<D: $crate::Dim, $($g)*> $crate::Term<D> for $t {
             fn class(&self) -> $crate::TermClass {
                 let $m = self;
                 $crate::Term::<D>::class(&$inner)

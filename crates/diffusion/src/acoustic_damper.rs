@@ -30,10 +30,7 @@
 //! acoustic damper term in weakly-compressible SPH models", J. Comput. Phys. 483
 //! (2023) 112056.
 
-use sph_core::{
-    model, Context, Dim, Fields, Model, Needs, PairGeom, ParamError, Rates, Term, TermClass,
-    TermInfo,
-};
+use sph_core::{Context, Dim, Fields, Needs, PairGeom, Rates, Term, TermClass, TermInfo};
 
 /// α₂ ρ0 c0 h Σ (ċ_j + ċ_i) ∇W V_j / ρ_i (ρ0, c0 and h from the run's
 /// [`Context`]); a scheme file selects it as `acoustic_damper: (alpha2: 1.0)`.
@@ -44,16 +41,7 @@ pub struct AcousticDamper {
     pub alpha2: f64,
 }
 
-impl Model for AcousticDamper {
-    fn check(&self) -> Vec<ParamError> {
-        model::non_negative(self.alpha2, "alpha2", "α₂")
-            .into_iter()
-            .collect()
-    }
-    fn is_on(&self) -> bool {
-        self.alpha2 > 0.0
-    }
-}
+sph_core::coefficient_model!(AcousticDamper, alpha2, "α₂");
 
 /// K_ad of the time-step bound Δt ≤ K_ad h/(α₂ c0).
 pub const K_AD: f64 = 0.8;

@@ -14,7 +14,7 @@
 //! Mech. Engrg. 139 (1996) 375–408.
 
 use crate::PairwiseDiffusion;
-use sph_core::{model, Context, Dim, Fields, Model, Needs, PairGeom, ParamError, TermInfo, Vector};
+use sph_core::{Context, Dim, Fields, Needs, PairGeom, TermInfo, Vector};
 
 /// The δ-SPH density diffusion (h and c0 from the run's [`Context`]); a scheme
 /// file selects it as `Antuono(delta: 0.1)`.
@@ -25,19 +25,7 @@ pub struct Antuono {
     pub delta: f64,
 }
 
-impl Model for Antuono {
-    fn check(&self) -> Vec<ParamError> {
-        model::non_negative(self.delta, "delta", "δ")
-            .into_iter()
-            .collect()
-    }
-    fn is_on(&self) -> bool {
-        self.delta > 0.0
-    }
-    fn strength_mut(&mut self) -> Option<&mut f64> {
-        Some(&mut self.delta)
-    }
-}
+sph_core::coefficient_model!(Antuono, delta, "δ", sweep);
 
 /// ψ_ji = (q_j − q_i) − ½ (∇q_j + ∇q_i) · (r_j − r_i) for a field q with gradients
 /// `grad`: the part of the jump that a linear field does not explain. Shared by

@@ -11,10 +11,7 @@
 //! solved by means of SPH schemes with numerical diffusive terms", Comput. Phys.
 //! Commun. 181 (2010) 532–549.
 
-use sph_core::{
-    model, Context, Dim, Fields, Model, PairGeom, ParamError, Rates, Term, TermClass, TermInfo,
-    Vector,
-};
+use sph_core::{Context, Dim, Fields, PairGeom, Rates, Term, TermClass, TermInfo, Vector};
 
 /// Contribution of neighbour j to c (ρ0/ρ_i) Σ_j π_ij ∇_iW_ij V_j, the pair form this
 /// viscosity shares with the δ-LES eddy viscosity (c = α h c0 here, K ν_ij there).
@@ -52,16 +49,7 @@ pub struct DeltaSphViscosity {
     pub alpha: f64,
 }
 
-impl Model for DeltaSphViscosity {
-    fn check(&self) -> Vec<ParamError> {
-        model::non_negative(self.alpha, "alpha", "α")
-            .into_iter()
-            .collect()
-    }
-    fn is_on(&self) -> bool {
-        self.alpha > 0.0
-    }
-}
+sph_core::coefficient_model!(DeltaSphViscosity, alpha, "α");
 
 impl<D: Dim> Term<D> for DeltaSphViscosity {
     fn class(&self) -> TermClass {

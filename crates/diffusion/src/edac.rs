@@ -20,9 +20,7 @@
 //! Phys. Rev. E 87 (2013) 013309.
 
 use crate::{PairwiseDiffusion, Target};
-use sph_core::{
-    model, Context, Dim, Evolved, Fields, Model, PairGeom, ParamError, Rates, Term, TermInfo,
-};
+use sph_core::{Context, Dim, Evolved, Fields, PairGeom, Rates, Term, TermInfo};
 use sph_terms::Continuity;
 
 /// −ρ c0² ∇·u in the pressure equation (makes p evolve; c0 from the run's
@@ -103,15 +101,6 @@ pub struct Edac {
     pub alpha: f64,
 }
 
-sph_core::term_as!(Edac, |m| (EdacPressure, EdacDamping { alpha: m.alpha }));
+sph_core::term_as!([] Edac, |m| (EdacPressure, EdacDamping { alpha: m.alpha }));
 
-impl Model for Edac {
-    fn check(&self) -> Vec<ParamError> {
-        model::non_negative(self.alpha, "alpha", "α")
-            .into_iter()
-            .collect()
-    }
-    fn is_on(&self) -> bool {
-        self.alpha > 0.0
-    }
-}
+sph_core::coefficient_model!(Edac, alpha, "α");

@@ -21,7 +21,7 @@
 
 use crate::antuono::corrected_jump;
 use crate::PairwiseDiffusion;
-use sph_core::{model, Context, Dim, Fields, Model, Needs, PairGeom, ParamError, TermInfo};
+use sph_core::{Context, Dim, Fields, Needs, PairGeom, TermInfo};
 
 /// The Fatehi & Manzari filter (h and c0 of its bound from the run's
 /// [`Context`]); a scheme file selects it as `FatehiManzari(beta: 1.0)`.
@@ -37,16 +37,7 @@ fn one() -> f64 {
     1.0
 }
 
-impl Model for FatehiManzari {
-    fn check(&self) -> Vec<ParamError> {
-        model::non_negative(self.beta, "beta", "β")
-            .into_iter()
-            .collect()
-    }
-    fn is_on(&self) -> bool {
-        self.beta > 0.0
-    }
-}
+sph_core::coefficient_model!(FatehiManzari, beta, "β");
 
 impl<D: Dim> PairwiseDiffusion<D> for FatehiManzari {
     fn needs(&self) -> Needs {

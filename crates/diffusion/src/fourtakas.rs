@@ -21,10 +21,7 @@
 //! smoothed particle hydrodynamics (SPH) models", Comput. Fluids 190 (2019) 346–361.
 
 use crate::PairwiseDiffusion;
-use sph_core::{
-    model, Context, Dim, Eos, EquationOfState, Fields, Model, PairGeom, ParamError, TermInfo,
-    Vector,
-};
+use sph_core::{Context, Dim, Eos, EquationOfState, Fields, PairGeom, TermInfo, Vector};
 
 /// Molteni–Colagrossi diffusion of the dynamic density (h, c0, gravity and the
 /// equation of state from the run's [`Context`]); a scheme file selects it as
@@ -46,19 +43,7 @@ pub fn fourtakas_full<'de, De: serde::Deserializer<'de>>(d: De) -> Result<Fourta
     Ok(Fourtakas { full: true, ..m })
 }
 
-impl Model for Fourtakas {
-    fn check(&self) -> Vec<ParamError> {
-        model::non_negative(self.delta, "delta", "δ")
-            .into_iter()
-            .collect()
-    }
-    fn is_on(&self) -> bool {
-        self.delta > 0.0
-    }
-    fn strength_mut(&mut self) -> Option<&mut f64> {
-        Some(&mut self.delta)
-    }
-}
+sph_core::coefficient_model!(Fourtakas, delta, "δ", sweep);
 
 /// ρ^H_ji for the hydrostatic pressure jump p^H_ji.
 #[inline(always)]

@@ -11,7 +11,7 @@
 //! 180 (2009) 861–872.
 
 use crate::PairwiseDiffusion;
-use sph_core::{model, Context, Dim, Fields, Model, PairGeom, ParamError, TermInfo};
+use sph_core::{Context, Dim, Fields, PairGeom, TermInfo};
 
 /// ξ h c0 Δρ in the continuity equation (h and c0 from the run's
 /// [`Context`]); a scheme file selects it as `MolteniColagrossi(xi: 0.1)`.
@@ -22,19 +22,7 @@ pub struct MolteniColagrossi {
     pub xi: f64,
 }
 
-impl Model for MolteniColagrossi {
-    fn check(&self) -> Vec<ParamError> {
-        model::non_negative(self.xi, "xi", "ξ")
-            .into_iter()
-            .collect()
-    }
-    fn is_on(&self) -> bool {
-        self.xi > 0.0
-    }
-    fn strength_mut(&mut self) -> Option<&mut f64> {
-        Some(&mut self.xi)
-    }
-}
+sph_core::coefficient_model!(MolteniColagrossi, xi, "ξ", sweep);
 
 impl<D: Dim> PairwiseDiffusion<D> for MolteniColagrossi {
     #[inline(always)]

@@ -14,7 +14,37 @@
 //! "Smoothed particle hydrodynamics", Rep. Prog. Phys. 68 (2005) 1703–1759, §11.
 
 use crate::update::{apply, apply_from_start};
+use crate::Integrator;
 use sph_core::{Dim, EvalMode, RateArray, State, System};
+
+/// K_c of this integrator (a conservative value for a second-order scheme).
+pub const COURANT: f64 = 0.25;
+
+/// Kick-drift-kick with its buffers: the start of the step and the rates it
+/// began with.
+#[derive(Clone, Debug, Default)]
+pub struct KickDriftKick<D: Dim> {
+    w0: State<D>,
+    prev: RateArray<D>,
+}
+
+impl<D: Dim> Integrator<D> for KickDriftKick<D> {
+    fn name(&self) -> &str {
+        "symplectic"
+    }
+    fn evaluations_per_step(&self) -> usize {
+        1
+    }
+    fn courant(&self) -> f64 {
+        COURANT
+    }
+    fn step<S: System<D>>(&mut self, sys: &mut S, dt: f64) {
+        step(sys, dt, &mut self.w0, &mut self.prev)
+    }
+    fn start_state(&self) -> &State<D> {
+        &self.w0
+    }
+}
 
 /// One kick-drift-kick step.
 pub fn step<D: Dim, S: System<D>>(

@@ -16,7 +16,40 @@
 //! weakly-compressible SPH schemes", Comput. Phys. Commun. 183 (2012) 2570–2580.
 
 use crate::update::{accumulate, apply};
+use crate::Integrator;
 use sph_core::{Dim, EvalMode, Parts, RateArray, State, System};
+
+/// K_c of RK4 with Wendland C2 (the seed's 1.3).
+pub const COURANT: f64 = 1.3;
+
+/// RK4 with frozen diffusion and its buffers: w⁽⁰⁾ and the final combination
+/// built through the stages.
+#[derive(Clone, Debug, Default)]
+pub struct Rk4Frozen<D: Dim> {
+    w0: State<D>,
+    acc: State<D>,
+}
+
+impl<D: Dim> Integrator<D> for Rk4Frozen<D> {
+    fn name(&self) -> &str {
+        "rk4"
+    }
+    fn evaluations_per_step(&self) -> usize {
+        4
+    }
+    fn courant(&self) -> f64 {
+        COURANT
+    }
+    fn freezes_diffusion(&self) -> bool {
+        true
+    }
+    fn step<S: System<D>>(&mut self, sys: &mut S, dt: f64) {
+        step(sys, dt, &mut self.w0, &mut self.acc)
+    }
+    fn start_state(&self) -> &State<D> {
+        &self.w0
+    }
+}
 
 /// One RK4 step with frozen diffusion. `w0` receives w⁽⁰⁾; `acc` builds w⁽⁴⁾
 /// stage by stage, w⁽⁰⁾ + [Q(w⁽⁰⁾) + 2Q(w⁽¹⁾) + 2Q(w⁽²⁾)] Δt/6 + D(w⁽⁰⁾) Δt, so

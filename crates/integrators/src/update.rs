@@ -9,7 +9,7 @@ use std::ops::{Add, Mul};
 /// with the pressure closure of `parts.closure` applied. Positions are left
 /// unchanged when `move_x` is false; scalar fields change only when flagged in
 /// `parts.evolved`.
-pub(crate) fn apply<D: Dim, F>(parts: Parts<'_, D>, base: &State<D>, dt: f64, move_x: bool, rate: F)
+pub fn apply<D: Dim, F>(parts: Parts<'_, D>, base: &State<D>, dt: f64, move_x: bool, rate: F)
 where
     F: Fn(usize) -> Rates<D> + Sync,
 {
@@ -35,12 +35,8 @@ where
 /// start-of-step snapshot, as [`State::snapshot_from`] takes it) chunk by chunk in
 /// the same sweep: `start = state`, then `state = start + dt · rate(i)`, positions
 /// moved.
-pub(crate) fn apply_from_start<D: Dim, F>(
-    parts: Parts<'_, D>,
-    start: &mut State<D>,
-    dt: f64,
-    rate: F,
-) where
+pub fn apply_from_start<D: Dim, F>(parts: Parts<'_, D>, start: &mut State<D>, dt: f64, rate: F)
+where
     F: Fn(usize) -> Rates<D> + Sync,
 {
     let (ev, adv, closure) = (parts.evolved, parts.advance, parts.closure);
@@ -121,7 +117,7 @@ fn advance<D: Dim>(
 /// `acc += dt · rate(i)` for every advanced particle, in place, on a state that
 /// holds positions, velocities and the evolved scalars only (as
 /// [`State::snapshot_from`] makes it). RK4 builds its final combination in it.
-pub(crate) fn accumulate<D: Dim, F>(acc: &mut State<D>, adv: &[bool], ev: Evolved, dt: f64, rate: F)
+pub fn accumulate<D: Dim, F>(acc: &mut State<D>, adv: &[bool], ev: Evolved, dt: f64, rate: F)
 where
     F: Fn(usize) -> Rates<D> + Sync,
 {

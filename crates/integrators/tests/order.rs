@@ -6,7 +6,7 @@
 
 use glam::DVec2;
 use sph_core::{Dim, EvalMode, Evolved, Parts, RateArray, Rates, State, System, D2};
-use sph_integrators::{Integrator, IntegratorKind};
+use sph_integrators::{AnyIntegrator, Integrator, IntegratorKind};
 
 struct Oscillators {
     state: State<D2>,
@@ -113,7 +113,7 @@ fn run(kind: IntegratorKind, steps: usize, kappa: f64) -> (Vec<f64>, f64) {
     };
     let t_end = 2.0;
     let dt = t_end / steps as f64;
-    let mut int = Integrator::<D2>::new(kind);
+    let mut int = AnyIntegrator::<D2>::new(kind);
     for _ in 0..steps {
         int.step(&mut sys, dt);
     }

@@ -13,6 +13,7 @@ kernel_storage!(CubicSpline);
 
 impl Kernel for CubicSpline {
     const NAME: &'static str = "cubic-spline";
+    const KIND: crate::KernelKind = crate::KernelKind::CubicSpline;
     const SUPPORT: f64 = 2.0;
     const H_OVER_DX: (f64, f64) = (1.0, 2.0);
     fn sigma(dim: usize) -> f64 {

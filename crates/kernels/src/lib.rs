@@ -19,6 +19,8 @@ pub use wendland_c4::WendlandC4;
 pub trait Kernel: Copy + Send + Sync + std::fmt::Debug + 'static {
     /// Kebab-case name, as in scheme files.
     const NAME: &'static str;
+    /// The name a scheme gives this kernel.
+    const KIND: KernelKind;
     /// Support radius in units of h.
     const SUPPORT: f64;
     /// Sane range of h/Δx (outside it the scene is rejected).

@@ -13,6 +13,7 @@ kernel_storage!(QuinticSpline);
 
 impl Kernel for QuinticSpline {
     const NAME: &'static str = "quintic-spline";
+    const KIND: crate::KernelKind = crate::KernelKind::QuinticSpline;
     const SUPPORT: f64 = 3.0;
     const H_OVER_DX: (f64, f64) = (0.8, 2.0);
     fn sigma(dim: usize) -> f64 {

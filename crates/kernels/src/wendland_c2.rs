@@ -13,6 +13,7 @@ kernel_storage!(WendlandC2);
 
 impl Kernel for WendlandC2 {
     const NAME: &'static str = "wendland-c2";
+    const KIND: crate::KernelKind = crate::KernelKind::WendlandC2;
     const SUPPORT: f64 = 2.0;
     const H_OVER_DX: (f64, f64) = (1.0, 3.0);
     fn sigma(dim: usize) -> f64 {

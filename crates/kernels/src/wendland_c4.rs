@@ -14,6 +14,7 @@ kernel_storage!(WendlandC4);
 
 impl Kernel for WendlandC4 {
     const NAME: &'static str = "wendland-c4";
+    const KIND: crate::KernelKind = crate::KernelKind::WendlandC4;
     const SUPPORT: f64 = 2.0;
     const H_OVER_DX: (f64, f64) = (1.0, 3.0);
     fn sigma(dim: usize) -> f64 {

@@ -99,6 +99,32 @@ pub struct SchemeSpec {
 }
 
 impl SchemeSpec {
+    /// A scheme named `name` with every field at its default: nothing switched
+    /// on beyond the standard terms (what a file with only a name and a
+    /// description reads as).
+    pub fn new(name: &str) -> Self {
+        SchemeSpec {
+            name: name.to_string(),
+            description: String::new(),
+            kernel: KernelKind::default(),
+            integrator: IntegratorKind::default(),
+            pressure_gradient: PressureForm::default(),
+            wall_suction: default_true(),
+            tensile_control: false,
+            artificial_viscosity: None,
+            delta_sph_viscosity: None,
+            density_diffusion: None,
+            xsph: None,
+            density_filter: None,
+            shifting: None,
+            eddy_viscosity: None,
+            riemann: None,
+            acoustic_damper: None,
+            time_step: TimeStepSpec::default(),
+            neighbour_skin: default_skin(),
+        }
+    }
+
     /// α of the scheme's numerical viscosity (Monaghan–Gingold or δ-SPH; 0 when
     /// it has none).
     pub fn viscosity_alpha(&self) -> f64 {

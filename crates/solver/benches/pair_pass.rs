@@ -34,11 +34,13 @@ fn pair_pass(c: &mut Criterion) {
     for name in PRESETS {
         let text = read(&root.join(format!("schemes/{name}.ron")));
         let (scheme, _) = sph_scene::parse_scheme(name, &text, &[]).expect("scheme");
-        let mut sim = sph_solver::build::<D2, WendlandC2>(&scene, &scheme).expect("build");
-        let mut step = sph_solver::stepper(&scene, &scheme, &mut sim);
-        while sim.time() < 0.05 {
-            step(&mut sim);
+        let mut run =
+            sph_solver::run::preset::<D2, WendlandC2>(&scene, &scheme, Default::default())
+                .expect("build");
+        while run.sim.time() < 0.05 {
+            run.step();
         }
+        let sim = &mut run.sim;
         g.throughput(Throughput::Elements(sim.len() as u64));
         g.bench_function(format!("{name}/fused_pass"), |b| {
             b.iter(|| sim.pair_pass(EvalMode::Combined))

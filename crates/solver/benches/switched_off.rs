@@ -6,7 +6,7 @@
 //! `cargo bench -p sph-solver --bench switched_off`
 
 use sph_core::{Shaped, System, D2};
-use sph_integrators::{Integrator, IntegratorKind};
+use sph_integrators::{AnyIntegrator, Integrator, IntegratorKind};
 use sph_kernels::{Kernel, WendlandC2};
 use sph_solver::metrics::median;
 use sph_solver::{setup, sim_config, standard_terms, Simulation};
@@ -14,7 +14,7 @@ use sph_terms::{CentralForce, Continuity, Gravity, MorrisViscosity};
 use std::time::Instant;
 
 fn time<T: Shaped<D2>>(sim: &mut Simulation<D2, WendlandC2, T>, steps: usize) -> f64 {
-    let mut int = Integrator::new(IntegratorKind::Symplectic);
+    let mut int = AnyIntegrator::new(IntegratorKind::Symplectic);
     let t0 = Instant::now();
     for _ in 0..steps {
         sim.begin_step();

@@ -1,19 +1,20 @@
-//! Composing a scheme in Rust: the dam break with a hand-picked term set,
-//! including a term written here (a linear drag), run for 0.2 s.
+//! Composing a scheme in Rust, with no scheme file: the dam break with δ-SPH's
+//! density diffusion and viscosity, RK4 with frozen diffusion (whose own Courant
+//! coefficient, 1.3, applies), the Wendland C4 kernel named once, and a term
+//! written here (a linear drag), run for 0.2 s.
 //!
 //! `cargo run --release -p sph-solver --example compose`
 
-use glam::DVec2;
 use sph_core::{Context, Dim, Fields, Rates, Term, TermInfo, D2};
-use sph_integrators::{Integrator, IntegratorKind};
-use sph_kernels::{Kernel, WendlandC4};
-use sph_solver::{
-    run, run_settings, setup, sim_config, Diagnostics, Observer, ProbeSet, Simulation, Snapshot,
-};
-use sph_terms::{ArtificialViscosity, Continuity, Gravity, PressureForm, PressureGradient};
-use std::sync::{atomic::AtomicBool, Arc};
+use sph_diffusion::{Antuono, DeltaSphViscosity};
+use sph_integrators::IntegratorKind;
+use sph_kernels::WendlandC4;
+use sph_scene::DensityDiffusion;
+use sph_solver::{Diagnostics, Observer, Scheme, Snapshot};
+use sph_terms::PressureForm;
 
 /// A user term: du_i/dt −= k u_i (per particle), to show that a new model is one small type.
+#[derive(Copy, Clone)]
 struct LinearDrag {
     k: f64,
 }
@@ -47,57 +48,33 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let text = std::fs::read_to_string(root.join("validation/dambreak/scene.ron"))?;
     let sets = [
-        ("dx".to_string(), "0.04".to_string()),
-        ("t_end".into(), "0.2".into()),
-        ("output_interval".into(), "0.05".into()),
+        ("dx", "0.04"),
+        ("t_end", "0.2"),
+        ("output_interval", "0.05"),
     ];
+    let sets = sets.map(|(k, v)| (k.to_string(), v.to_string()));
     let (scene, _) = sph_scene::parse_scene("dambreak", &text, &sets)?;
-    let (scheme, _) = sph_scene::parse_scheme(
-        "inline",
-        r#"Scheme(name: "composed", description: "Wendland C4 + drag", kernel: WendlandC4)"#,
-        &[],
-    )?;
-
-    let h = scene.h_over_dx * scene.dx;
-    // The composition: four standard terms and one of our own.
-    let terms = (
-        Continuity,
-        PressureGradient {
-            form: PressureForm::Sum,
-            ..Default::default()
-        },
-        ArtificialViscosity { alpha: 0.05 },
-        Gravity::<D2> {
-            g: DVec2::new(0.0, -9.81),
-        },
-        LinearDrag { k: 0.1 },
-    );
-    let particles = setup::particles::<D2>(&scene, &scheme);
-    let mut sim = Simulation::new(
-        particles,
-        WendlandC4::new(h, 2),
-        terms,
-        sim_config(&scene, &scheme),
-    )?;
-    let settings = run_settings(&scene, &scheme, Arc::new(AtomicBool::new(false)));
-    let mut integrator = Integrator::<D2>::new(IntegratorKind::Rk4);
-    let outcome = run(
-        &mut sim,
-        &mut integrator,
-        &ProbeSet::from_scene(&scene),
-        &settings,
-        &mut Print,
-    )?;
-    let names: Vec<String> = sim
+    let mut run = Scheme::new("composed")
+        .pressure_gradient(PressureForm::Sum)
+        .density_diffusion(DensityDiffusion::Antuono(Antuono { delta: 0.1 }))
+        .delta_sph_viscosity(DeltaSphViscosity { alpha: 0.02 })
+        .integrator(IntegratorKind::Rk4)
+        .term(LinearDrag { k: 0.1 })
+        .build::<D2, WendlandC4>(&scene)?;
+    let courant = run.settings.time_step.courant;
+    println!("Courant coefficient K_c = {courant} (RK4's own)");
+    let report = run.run(&mut Print)?;
+    let names: Vec<&str> = report
+        .scheme
         .terms
-        .info(sim.context())
-        .into_iter()
-        .map(|t| t.name)
+        .iter()
+        .map(|t| t.name.as_str())
         .collect();
     println!("terms: {}", names.join(", "));
+    let o = &report.outcome;
     println!(
         "{:?} after {} steps ({} RHS evaluations)",
-        outcome.status, outcome.steps, sim.evaluations
+        o.status, o.steps, report.evaluations
     );
     Ok(())
 }

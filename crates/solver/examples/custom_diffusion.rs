@@ -7,9 +7,10 @@
 
 use sph_core::{Context, Dim, Fields, Needs, PairGeom, TermInfo, D2};
 use sph_diffusion::{DeltaSphViscosity, Fourtakas, PairwiseDiffusion, Xsph};
-use sph_integrators::{Integrator, IntegratorKind};
-use sph_kernels::{Kernel, WendlandC2};
-use sph_solver::{run, run_settings, setup, sim_config, ProbeSet, Recorder, Simulation};
+use sph_integrators::{AnyIntegrator, IntegratorKind};
+use sph_kernels::WendlandC2;
+use sph_scene::SchemeSpec;
+use sph_solver::{Recorder, Run};
 use sph_terms::{Continuity, Gravity, PressureForm, PressureGradient};
 use std::sync::{atomic::AtomicBool, Arc};
 
@@ -50,12 +51,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let text = std::fs::read_to_string(root.join("validation/hydrostatic/scene.ron"))?;
     let sets = [("t_end".to_string(), "1.0".to_string())];
     let (scene, _) = sph_scene::parse_scene("hydrostatic", &text, &sets)?;
-    let (scheme, _) = sph_scene::parse_scheme(
-        "inline",
-        r#"Scheme(name: "custom", description: "composed in Rust", integrator: Rk4)"#,
-        &[],
-    )?;
-    let (h, rho0) = (scene.h_over_dx * scene.dx, scene.fluid.rho0);
+    let rho0 = scene.fluid.rho0;
 
     // The composition: any tuple of terms is a term.
     let terms = (
@@ -75,26 +71,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             g: glam::DVec2::new(0.0, -9.81),
         },
     );
-
-    let particles = setup::particles::<D2>(&scene, &scheme);
-    let mut sim = Simulation::new(
-        particles,
-        WendlandC2::new(h, 2),
-        terms,
-        sim_config(&scene, &scheme),
-    )?;
-    let settings = run_settings(&scene, &scheme, Arc::new(AtomicBool::new(false)));
-    let mut integrator = Integrator::<D2>::new(IntegratorKind::Rk4);
+    // The rest of the scheme (kernel, time-step coefficients): the defaults.
+    let mut scheme = SchemeSpec::new("custom");
+    scheme.integrator = IntegratorKind::Rk4;
+    let integrator = AnyIntegrator::<D2>::new(scheme.integrator);
+    let stop = Arc::new(AtomicBool::new(false));
+    let mut run = Run::<D2, WendlandC2, _, _>::new(&scene, &scheme, terms, integrator, stop)?;
     let mut rec = Recorder::default();
-    let outcome = run(
-        &mut sim,
-        &mut integrator,
-        &ProbeSet::from_scene(&scene),
-        &settings,
-        &mut rec,
-    )?;
+    let outcome = run.run(&mut rec)?.outcome;
 
-    let names: Vec<String> = sph_core::Term::info(&sim.terms, sim.context())
+    let names: Vec<String> = sph_core::Term::info(&run.sim.terms, run.sim.context())
         .into_iter()
         .map(|t| t.name)
         .collect();

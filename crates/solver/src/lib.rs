@@ -5,41 +5,39 @@
 //! * [`run_scene`]: from RON scene and scheme (what `sph run` does); the
 //!   dimension and kernel are chosen at run time and dispatched once onto a
 //!   monomorphised pair loop.
-//! * [`Simulation::new`] with any tuple of [`sph_core::Term`]s: composing a
-//!   scheme in Rust code (see `examples/`).
+//! * [`Scheme`]: a scheme built in Rust (or from a preset), with the user's own
+//!   terms and integrator, built into a [`Run`] for one dimension and kernel.
+//! * [`Simulation::new`] with any tuple of [`sph_core::Term`]s: a composition
+//!   from scratch (see `examples/`).
 
 mod assemble;
-mod bench;
 pub mod channel_flows;
 pub mod drops;
 mod flow_bound;
 mod fused;
-pub mod host_reference;
 pub mod lost;
-pub mod memory;
 pub mod metrics;
 pub mod probes;
 pub mod recorder;
+pub mod run;
 pub mod runner;
+pub mod scheme;
 pub mod setup;
 pub mod simulation;
 pub mod slots;
-pub mod steal;
 pub mod taylor_green;
-pub mod term_cost;
 
-use bench::bench_with;
-pub use bench::{BenchResult, REFERENCE_ITEMS};
 pub use channel_flows::ChannelFlow;
 pub use drops::{DropState, FreeDrop};
 pub use lost::Lost;
 pub use probes::{hydrostatic_scales, wall_force, Diagnostics, HydrostaticScales, ProbeSet};
 pub use recorder::{FluidFields, Recorder, RestFigures};
+pub use run::{PresetRun, Run, Stepper};
 pub use runner::{run, Observer, Outcome, RunSettings, SceneObserver, Snapshot, Status, TimeStep};
+pub use scheme::{IntegratorChoice, Own, Scheme, SchemeRun, WithTerms};
 pub use setup::ParticleSet;
 pub use simulation::{ShiftingConfig, SimConfig, Simulation, Timers};
 pub use taylor_green::{TaylorGreen, TaylorGreenErrors};
-pub use term_cost::term_costs;
 
 use sph_core::{BoundCoefficients, Dim, Eos, Shaped, TermInfo, D2, D3};
 use sph_integrators::Integrator;
@@ -132,18 +130,21 @@ pub fn shifting_speed(scene: &Scene, mach: Option<f64>) -> f64 {
     }
 }
 
-/// Time-loop settings of a scene and scheme (the active terms' own bounds come
-/// from the simulation at each step).
-pub fn run_settings(scene: &Scene, scheme: &SchemeSpec, stop: Arc<AtomicBool>) -> RunSettings {
+/// Time-loop settings of a scene and scheme run with `integrator`, whose own
+/// Courant coefficient applies unless the scheme sets `time_step.courant` (the
+/// active terms' bounds come from the simulation at each step).
+pub fn run_settings<D: Dim>(
+    scene: &Scene,
+    scheme: &SchemeSpec,
+    integrator: &impl Integrator<D>,
+    stop: Arc<AtomicBool>,
+) -> RunSettings {
     RunSettings {
         t_end: scene.t_end,
         output_interval: scene.output_interval,
         snapshot_interval: scene.snapshot_interval.unwrap_or(scene.output_interval),
         time_step: TimeStep {
-            courant: scheme
-                .time_step
-                .courant
-                .unwrap_or(scheme.integrator.default_courant()),
+            courant: scheme.time_step.courant.unwrap_or(integrator.courant()),
             k_a: scheme.time_step.k_a,
             fixed: scheme.time_step.fixed,
             scale: scheme.time_step.scale,
@@ -230,25 +231,15 @@ pub fn build<D: Dim, K: Kernel>(
     scene: &Scene,
     scheme: &SchemeSpec,
 ) -> Result<Simulation<D, K, StandardTerms<D>>, String> {
-    let set = setup::particles::<D>(scene, scheme);
-    if set.fluid_count() == 0 {
-        return Err("the scene generates no fluid particle".into());
-    }
-    let kernel = K::new(smoothing_length(scene), D::N);
-    Simulation::new(
-        set,
-        kernel,
-        standard_terms::<D>(scene, scheme),
-        sim_config::<D>(scene, scheme),
-    )
-    .map_err(|e| format!("domain: {e}"))
+    Ok(run::preset::<D, K>(scene, scheme, Default::default())?.sim)
 }
 
-/// Describes the composition of a simulation.
+/// Describes the composition of a simulation run with `integrator`.
 pub fn resolve<D: Dim, K: Kernel, T: Shaped<D>>(
     scene: &Scene,
     scheme: &SchemeSpec,
     sim: &Simulation<D, K, T>,
+    integrator: &impl Integrator<D>,
     ts: TimeStep,
 ) -> ResolvedScheme {
     ResolvedScheme {
@@ -256,8 +247,8 @@ pub fn resolve<D: Dim, K: Kernel, T: Shaped<D>>(
         kernel: K::NAME.to_string(),
         h_over_dx: scene.h_over_dx,
         h: smoothing_length(scene),
-        integrator: scheme.integrator.name().to_string(),
-        evaluations_per_step: scheme.integrator.evaluations_per_step(),
+        integrator: integrator.name().to_string(),
+        evaluations_per_step: integrator.evaluations_per_step(),
         eos: sim.config.eos,
         terms: sim.terms.info(sim.context()),
         walls: sim.config.wall.map(|w| {
@@ -288,88 +279,23 @@ fn run_with<D: Dim, K: Kernel, O: Observer<D> + ?Sized>(
     stop: Arc<AtomicBool>,
     obs: &mut O,
 ) -> Result<RunReport, String> {
-    let mut sim = build::<D, K>(scene, scheme)?;
-    let settings = run_settings(scene, scheme, stop);
-    let resolved = resolve(scene, scheme, &sim, settings.time_step);
-    let probes = ProbeSet::<D>::from_scene(scene);
-    let mut integrator = Integrator::<D>::new(scheme.integrator);
-    // At the start: lost particles leave during the run.
-    let particles = (
-        sim.len(),
-        sim.kind
-            .iter()
-            .filter(|k| **k == sph_core::Kind::Fluid)
-            .count(),
-    );
-    let outcome = run(&mut sim, &mut integrator, &probes, &settings, obs)
-        .map_err(|e| format!("output: {e}"))?;
-    Ok(RunReport {
-        outcome,
-        scheme: resolved,
-        particles,
-        evaluations: sim.evaluations,
-        timers: sim.timers,
-        neighbour_builds: sim.cells.builds(),
-    })
+    run::preset::<D, K>(scene, scheme, stop)?.run(obs)
 }
 
-/// One step of a preset simulation as `sph run` takes it (time-step bound,
-/// integrator, filters and checks after the step), without output; evaluates the
-/// initial rates.
-pub fn stepper<D: Dim, K: Kernel>(
-    scene: &Scene,
-    scheme: &SchemeSpec,
-    sim: &mut Simulation<D, K, StandardTerms<D>>,
-) -> impl FnMut(&mut Simulation<D, K, StandardTerms<D>>) {
-    use sph_core::System;
-    let settings = run_settings(scene, scheme, Arc::new(AtomicBool::new(false)));
-    let mut integrator = Integrator::<D>::new(scheme.integrator);
-    sim.evaluate(sph_core::EvalMode::Combined);
-    let mut n_steps = 0usize;
-    move |sim| {
-        sim.begin_step();
-        let dt = runner::time_step(sim, &settings);
-        sim.set_step(dt);
-        integrator.step(sim, dt);
-        n_steps += 1;
-        runner::after_step(sim, &settings, n_steps);
-    }
+/// The preset run of a scene behind a trait object, dispatched on the scene's
+/// dimension and the scheme's kernel: what a tool outside the solver (the
+/// benchmark) drives without compiling the time loop again.
+pub fn preset_stepper(scene: &Scene, scheme: &SchemeSpec) -> Result<Box<dyn Stepper>, String> {
+    dispatch!(scene, scheme, boxed_preset, (scene, scheme))
 }
 
-/// Warms a scene up to simulated time `warmup` (so that the flow, and with it the
-/// neighbour-list rebuild rate, is developed), then times `steps` steps under each
-/// thread count in turn, without output.
-pub fn bench_scene(
+fn boxed_preset<D: Dim, K: Kernel>(
     scene: &Scene,
     scheme: &SchemeSpec,
-    warmup: f64,
-    steps: usize,
-    threads: &[usize],
-) -> Result<Vec<(usize, BenchResult)>, String> {
-    bench_scene_rounds(scene, scheme, warmup, steps, threads, 1, false)
-}
-
-/// [`bench_scene`] in `rounds` rounds that alternate the thread counts, every
-/// other round in reverse (1, 2, then 2, 1, 1, 2, ... for `threads = [1, 2]`), so
-/// that every count sees the machine over the same span and, as often first as
-/// last, the same stage of a developing flow; each count's result is its median
-/// round ([`BenchResult::round_particle_steps_per_second`] and
-/// [`BenchResult::round_start_times`] list them all). With `reference`, each
-/// timing is bracketed by timings of the host's reference loop on the same pool
-/// ([`host_reference`], [`BenchResult::round_reference_seconds`]).
-pub fn bench_scene_rounds(
-    scene: &Scene,
-    scheme: &SchemeSpec,
-    warmup: f64,
-    steps: usize,
-    threads: &[usize],
-    rounds: usize,
-    reference: bool,
-) -> Result<Vec<(usize, BenchResult)>, String> {
-    dispatch!(
+) -> Result<Box<dyn Stepper>, String> {
+    Ok(Box::new(run::preset::<D, K>(
         scene,
         scheme,
-        bench_with,
-        (scene, scheme, warmup, steps, threads, rounds, reference)
-    )
+        Default::default(),
+    )?))
 }

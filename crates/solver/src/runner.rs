@@ -258,9 +258,9 @@ fn sort_escaped<D: Dim, K: Kernel, T: Shaped<D>>(
 }
 
 /// Runs `sim` from its current time to `settings.t_end`.
-pub fn run<D: Dim, K: Kernel, T: Shaped<D>, O: Observer<D> + ?Sized>(
+pub fn run<D: Dim, K: Kernel, T: Shaped<D>, I: Integrator<D>, O: Observer<D> + ?Sized>(
     sim: &mut Simulation<D, K, T>,
-    integrator: &mut Integrator<D>,
+    integrator: &mut I,
     probes: &ProbeSet<D>,
     settings: &RunSettings,
     obs: &mut O,

@@ -4,8 +4,8 @@ use crate::setup::ParticleSet;
 use rayon::prelude::*;
 use sph_core::{
     fused_visits, permute_in_place, retain_mask, Aux, BoundCoefficients, Context, Derived, Dim,
-    Eos, EquationOfState, EvalMode, Evolved, Fields, Kind, Needs, Parts, RateArray, RatePair,
-    Rates, Shaped, State, System, Term, Vector,
+    Eos, EquationOfState, EvalMode, Evolved, Fields, Kind, Needs, RateArray, RatePair, Rates,
+    Shaped, State, System, Term, Vector,
 };
 use sph_kernels::Kernel;
 use sph_neighbours::{BuildError, CellList, Grid};
@@ -14,6 +14,7 @@ use sph_terms::{AdamiWall, RenormalisationOut, WallState};
 use std::time::{Duration, Instant};
 
 mod prepasses;
+mod system;
 
 /// Particles per block of the wall and renormalisation pre-passes (the size of
 /// their output buffers).
@@ -542,108 +543,5 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
             .map(|i| (self.rates.get(i).du + self.frozen_rate(i).du).norm2())
             .reduce(|| 0.0, f64::max)
             .sqrt()
-    }
-}
-
-impl<D: Dim, K: Kernel, T: Shaped<D>> System<D> for Simulation<D, K, T> {
-    fn evaluate(&mut self, mode: EvalMode) {
-        if self.list_check_due() {
-            // Mid-step rebuild: no reordering (the integrator holds per-particle
-            // buffers); positions are wrapped so that every particle is binned in
-            // its own cell, and the next step starts with a full rebuild.
-            let t0 = Instant::now();
-            let g = self.cells.grid.clone();
-            self.state.x.par_iter_mut().for_each(|x| g.wrap(x, D::N));
-            self.rebuilt_mid_step = true;
-            self.cells.build(&self.state.x);
-            self.build_list();
-            self.timers.neighbours += t0.elapsed();
-        }
-        let eos = self.config.eos;
-        if self.config.wall.is_some() {
-            self.wall_pass();
-        } else {
-            self.u_visc.copy_from_slice(&self.state.u);
-        }
-        self.derived
-            .update(&self.state.rho, &self.state.p, &self.state.m, &eos);
-        // Stages that skip the frozen D skip the pre-passes only D needs.
-        let needs = match mode {
-            EvalMode::StandardOnly => self.needs_standard,
-            _ => self.needs,
-        };
-        self.renormalisation_pass(needs);
-        self.shifting_pass(needs);
-        self.pair_pass(mode);
-        self.evaluations += 1;
-        self.rates_valid = mode == EvalMode::Combined;
-    }
-
-    fn rates_valid(&self) -> bool {
-        self.rates_valid
-    }
-
-    fn parts(&mut self) -> Parts<'_, D> {
-        Parts {
-            state: &mut self.state,
-            rates: &self.rates,
-            frozen: self.frozen_current.then_some(&self.frozen),
-            advance: &self.advance,
-            evolved: self.evolved,
-            closure: (!self.evolved.p).then_some(self.config.eos),
-        }
-    }
-
-    fn state(&self) -> &State<D> {
-        &self.state
-    }
-
-    fn state_changed(&mut self) {
-        self.x_checked = false;
-        if !self.evolved.p {
-            let eos = self.config.eos;
-            let kind = &self.kind;
-            self.state
-                .p
-                .par_iter_mut()
-                .zip(self.state.rho.par_iter())
-                .enumerate()
-                .with_min_len(4096)
-                .for_each(|(i, (p, rho))| {
-                    if kind[i] == Kind::Fluid {
-                        *p = eos.pressure(*rho);
-                    }
-                });
-        }
-        self.rates_valid = false;
-    }
-
-    fn state_advanced(&mut self, moved_x: bool) {
-        // The integrator applied the closure (`Parts::closure`) as it wrote.
-        self.rates_valid = false;
-        self.x_checked &= !moved_x;
-    }
-
-    fn take_rates(&mut self, into: &mut RateArray<D>) {
-        // The next evaluation zeroes and writes every entry (`RhsScatter::new`).
-        if into.len() == self.rates.len() && into.stored() == self.rates.stored() {
-            std::mem::swap(into, &mut self.rates);
-            self.rates_valid = false;
-            self.max_acc2 = None;
-        } else {
-            into.copy_from(&self.rates);
-        }
-    }
-
-    fn keep_rates(&mut self) {
-        self.rates_valid = true;
-    }
-
-    fn time(&self) -> f64 {
-        self.t
-    }
-
-    fn set_time(&mut self, t: f64) {
-        self.t = t;
     }
 }

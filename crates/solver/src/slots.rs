@@ -4,10 +4,7 @@
 //! that is on, an enum of the family's models (`sph_scene::DensityDiffusion`,
 //! `sph_scene::NumericalViscosity`) selects the model.
 
-use sph_core::{
-    Context, Dim, EvalMode, Evolved, Fields, Needs, PairGeom, Rates, ShapeVisitor, Shaped, Term,
-    TermInfo,
-};
+use sph_core::{Dim, ShapeVisitor, Shaped};
 use sph_diffusion::{AcousticDamper, Xsph};
 pub use sph_scene::{DensityDiffusion, NumericalViscosity};
 use sph_shifting::QuasiLagrangian;
@@ -75,79 +72,7 @@ impl<D: Dim> StandardTerms<D> {
     }
 }
 
-impl<D: Dim> Term<D> for StandardTerms<D> {
-    fn needs(&self) -> Needs {
-        self.tuple().needs()
-    }
-    fn needs_standard(&self) -> Needs {
-        self.tuple().needs_standard()
-    }
-    fn evolves(&self) -> Evolved {
-        self.tuple().evolves()
-    }
-    fn pair(&self, f: &Fields<'_, D>, g: &PairGeom<D>, acc: &mut Rates<D>) {
-        self.tuple().pair(f, g, acc)
-    }
-    fn particle(&self, f: &Fields<'_, D>, i: usize, acc: &mut Rates<D>) {
-        self.tuple().particle(f, i, acc)
-    }
-    fn dt_bound(&self, ctx: &Context) -> Option<f64> {
-        self.tuple().dt_bound(ctx)
-    }
-    fn has_flow_bound(&self) -> bool {
-        self.tuple().has_flow_bound()
-    }
-    fn flow_dt_rate(&self, f: &Fields<'_, D>, g: &PairGeom<D>) -> f64 {
-        self.tuple().flow_dt_rate(f, g)
-    }
-    fn info(&self, ctx: &Context) -> Vec<TermInfo> {
-        self.tuple().info(ctx)
-    }
-    fn pair_mode(
-        &self,
-        mode: EvalMode,
-        f: &Fields<'_, D>,
-        g: &PairGeom<D>,
-        q: &mut Rates<D>,
-        d: &mut Rates<D>,
-    ) {
-        self.tuple().pair_mode(mode, f, g, q, d)
-    }
-    fn particle_mode(
-        &self,
-        mode: EvalMode,
-        f: &Fields<'_, D>,
-        i: usize,
-        q: &mut Rates<D>,
-        d: &mut Rates<D>,
-    ) {
-        self.tuple().particle_mode(mode, f, i, q, d)
-    }
-    fn pair_both(
-        &self,
-        f: &Fields<'_, D>,
-        g: &PairGeom<D>,
-        gs: &PairGeom<D>,
-        acc_i: &mut Rates<D>,
-        acc_j: &mut Rates<D>,
-    ) {
-        self.tuple().pair_both(f, g, gs, acc_i, acc_j)
-    }
-    #[allow(clippy::too_many_arguments)]
-    fn pair_mode_both(
-        &self,
-        mode: EvalMode,
-        f: &Fields<'_, D>,
-        g: &PairGeom<D>,
-        gs: &PairGeom<D>,
-        qi: &mut Rates<D>,
-        di: &mut Rates<D>,
-        qj: &mut Rates<D>,
-        dj: &mut Rates<D>,
-    ) {
-        self.tuple().pair_mode_both(mode, f, g, gs, qi, di, qj, dj)
-    }
-}
+sph_core::term_as!([] StandardTerms<D>, |m| m.tuple());
 
 impl<D: Dim> Shaped<D> for StandardTerms<D> {
     fn with_shape<V: ShapeVisitor<D>>(&self, v: V) -> V::Out {

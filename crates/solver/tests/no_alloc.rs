@@ -2,7 +2,7 @@
 //! (neighbour-list rebuilds and reordering included) make no heap allocation.
 
 use sph_core::System;
-use sph_integrators::{Integrator, IntegratorKind};
+use sph_integrators::{AnyIntegrator, Integrator, IntegratorKind};
 use sph_kernels::WendlandC2;
 use std::alloc::{GlobalAlloc, Layout, System as Sys};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -57,7 +57,7 @@ fn run() {
         .unwrap();
         scheme.integrator = kind;
         let mut sim = sph_solver::build::<sph_core::D2, WendlandC2>(&scene, &scheme).unwrap();
-        let mut int = Integrator::new(kind);
+        let mut int = AnyIntegrator::new(kind);
         let dt = 2e-4;
         // Warm-up: buffers reach their working sizes (the fluid moves, lists are rebuilt).
         for _ in 0..300 {

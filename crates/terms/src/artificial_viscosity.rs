@@ -12,10 +12,7 @@
 //! Astron. Astrophys. 30 (1992) 543–574.
 
 use sph_core::term::eta2;
-use sph_core::{
-    model, Context, Dim, Fields, Model, PairGeom, ParamError, Rates, Term, TermClass, TermInfo,
-    Vector,
-};
+use sph_core::{Context, Dim, Fields, PairGeom, Rates, Term, TermClass, TermInfo, Vector};
 
 /// Monaghan–Gingold artificial viscosity with coefficient α.
 ///
@@ -28,16 +25,7 @@ pub struct ArtificialViscosity {
     pub alpha: f64,
 }
 
-impl Model for ArtificialViscosity {
-    fn check(&self) -> Vec<ParamError> {
-        model::non_negative(self.alpha, "alpha", "α")
-            .into_iter()
-            .collect()
-    }
-    fn is_on(&self) -> bool {
-        self.alpha > 0.0
-    }
-}
+sph_core::coefficient_model!(ArtificialViscosity, alpha, "α");
 
 impl ArtificialViscosity {
     /// Π_ij = −α c̄ h (u_ij·r_ij)⁻ / ((r² + η²) ρ̄), with c̄ and ρ̄ the pair means

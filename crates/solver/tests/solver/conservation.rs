@@ -9,7 +9,7 @@ use crate::common::eos;
 use glam::DVec2;
 use proptest::prelude::*;
 use sph_core::{EquationOfState, EvalMode, Kind, Shaped, System, D2};
-use sph_integrators::{Integrator, IntegratorKind};
+use sph_integrators::{AnyIntegrator, Integrator, IntegratorKind};
 use sph_kernels::{Kernel, WendlandC2};
 use sph_solver::{ParticleSet, SimConfig, Simulation};
 use sph_terms::{ArtificialViscosity, Continuity, MorrisViscosity, PressureForm, PressureGradient};
@@ -184,7 +184,7 @@ fn total_mass_is_exact_through_steps() {
             config(true),
         )
         .unwrap();
-        let mut int = Integrator::new(kind);
+        let mut int = AnyIntegrator::new(kind);
         for _ in 0..20 {
             sim.begin_step();
             int.step(&mut sim, 1e-4);

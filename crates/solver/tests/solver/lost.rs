@@ -171,9 +171,10 @@ fn density_spike(bulk: bool, set: &[(String, String)]) -> (sph_solver::Outcome, 
         .unwrap();
     sim.state.rho[i] = 1500.0;
     let fluid = sim.len();
-    let settings = sph_solver::run_settings(&scene, &scheme, Arc::new(AtomicBool::new(false)));
+    let mut integrator = sph_integrators::AnyIntegrator::new(scheme.integrator);
+    let stop = Arc::new(AtomicBool::new(false));
+    let settings = sph_solver::run_settings(&scene, &scheme, &integrator, stop);
     let probes = sph_solver::ProbeSet::from_scene(&scene);
-    let mut integrator = sph_integrators::Integrator::new(scheme.integrator);
     let mut rec = Recorder::default();
     let o = sph_solver::run(&mut sim, &mut integrator, &probes, &settings, &mut rec).unwrap();
     (o, fluid - sim.len())

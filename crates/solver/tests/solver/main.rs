@@ -13,6 +13,7 @@ mod les_bound;
 mod lost;
 mod riemann;
 mod scatter;
+mod scheme;
 mod shifting;
 mod step_paths;
 mod taylor_green;

@@ -7,7 +7,7 @@
 //! pass, and the neighbour-list check skipped where the positions did not move.
 
 use sph_core::{EvalMode, Kind, Parts, RatePair, State, System, Vector, D2};
-use sph_integrators::{Integrator, IntegratorKind};
+use sph_integrators::{AnyIntegrator, Integrator, IntegratorKind};
 
 use crate::common::{developed_case, CaseSim as Sim};
 
@@ -56,7 +56,7 @@ impl System<D2> for Plain<'_> {
 /// Runs `steps` steps of `dt` on both forms and compares every field, bitwise.
 fn same_steps(preset: &str, kind: IntegratorKind, steps: usize) {
     let (mut fast, mut plain) = (dam_break(preset), dam_break(preset));
-    let (mut a, mut b) = (Integrator::new(kind), Integrator::new(kind));
+    let (mut a, mut b) = (AnyIntegrator::new(kind), AnyIntegrator::new(kind));
     let dt = 2e-4;
     for _ in 0..steps {
         fast.begin_step();
@@ -114,7 +114,7 @@ fn largest_acceleration(sim: &Sim) -> f64 {
 #[test]
 fn the_time_steps_acceleration_is_that_of_the_latest_rates_in_every_mode() {
     let mut sim = dam_break("delta-plus");
-    let mut int = Integrator::new(IntegratorKind::Rk4);
+    let mut int = AnyIntegrator::new(IntegratorKind::Rk4);
     for _ in 0..20 {
         sim.begin_step();
         sim.set_step(2e-4);

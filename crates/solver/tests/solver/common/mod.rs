@@ -147,12 +147,10 @@ pub fn developed_case(case: &str, set: &[(String, String)], preset: &str, steps:
     let (scene, _) = sph_scene::parse_scene(case, &text, set).unwrap();
     let text = std::fs::read_to_string(root().join(format!("schemes/{preset}.ron"))).unwrap();
     let (scheme, _) = sph_scene::parse_scheme(preset, &text, &[]).unwrap();
-    let mut sim = sph_solver::build::<D2, WendlandC2>(&scene, &scheme).unwrap();
-    if steps > 0 {
-        let mut step = sph_solver::stepper(&scene, &scheme, &mut sim);
-        for _ in 0..steps {
-            step(&mut sim);
-        }
+    let mut run =
+        sph_solver::run::preset::<D2, WendlandC2>(&scene, &scheme, Default::default()).unwrap();
+    for _ in 0..steps {
+        run.step();
     }
-    sim
+    run.sim
 }

@@ -2,10 +2,9 @@
 //! each thread count, in rounds that alternate the counts.
 
 use crate::host_reference::{HostLoops, Shape};
-use crate::{build, memory, steal, stepper, Simulation, StandardTerms, Timers};
-use sph_core::{Dim, System};
-use sph_kernels::Kernel;
+use crate::{memory, steal};
 use sph_scene::{Scene, SchemeSpec};
+use sph_solver::Stepper;
 
 /// Throughput of a fixed number of steps.
 #[derive(Clone, Debug, serde::Serialize)]
@@ -98,8 +97,28 @@ const REFERENCE_STEPS: usize = 2;
 /// The reference loop's shape.
 const REFERENCE_SHAPE: Shape = Shape::Gather { divide: true };
 
-/// The benchmark of [`crate::bench_scene_rounds`] for dimension `D` and kernel `K`.
-pub(crate) fn bench_with<D: Dim, K: Kernel>(
+/// Warms a scene up to simulated time `warmup` (so that the flow, and with it the
+/// neighbour-list rebuild rate, is developed), then times `steps` steps under each
+/// thread count in turn, without output.
+pub fn bench_scene(
+    scene: &Scene,
+    scheme: &SchemeSpec,
+    warmup: f64,
+    steps: usize,
+    threads: &[usize],
+) -> Result<Vec<(usize, BenchResult)>, String> {
+    bench_scene_rounds(scene, scheme, warmup, steps, threads, 1, false)
+}
+
+/// [`bench_scene`] in `rounds` rounds that alternate the thread counts, every
+/// other round in reverse (1, 2, then 2, 1, 1, 2, ... for `threads = [1, 2]`), so
+/// that every count sees the machine over the same span and, as often first as
+/// last, the same stage of a developing flow; each count's result is its median
+/// round ([`BenchResult::round_particle_steps_per_second`] and
+/// [`BenchResult::round_start_times`] list them all). With `reference`, each
+/// timing is bracketed by timings of the host's reference loop on the same pool
+/// ([`crate::host_reference`], [`BenchResult::round_reference_seconds`]).
+pub fn bench_scene_rounds(
     scene: &Scene,
     scheme: &SchemeSpec,
     warmup: f64,
@@ -115,13 +134,13 @@ pub(crate) fn bench_with<D: Dim, K: Kernel>(
         resident: memory::resident(),
         anonymous: memory::anonymous(),
     };
-    let mut sim = build::<D, K>(scene, scheme)?;
+    let mut run = sph_solver::preset_stepper(scene, scheme)?;
     // The peak of the time loop: the simulation's arrays and what the loop
     // allocates, not the transient buffers of the particle generation.
     memory::reset_peak();
-    let mut step = stepper(scene, scheme, &mut sim);
-    while sim.time() < warmup {
-        step(&mut sim);
+    run.prime();
+    while run.time() < warmup {
+        run.step();
     }
     let pools = crate::host_reference::pools(threads)?;
     let mut all: Vec<Vec<BenchResult>> = vec![Vec::new(); threads.len()];
@@ -133,7 +152,7 @@ pub(crate) fn bench_with<D: Dim, K: Kernel>(
             let before = loops
                 .as_mut()
                 .map(|l| l.time(&pools[k], REFERENCE_SHAPE, REFERENCE_STEPS));
-            let mut row = time_steps(&mut sim, &mut step, &pools[k], threads[k], steps, base);
+            let mut row = time_steps(run.as_mut(), &pools[k], threads[k], steps, base);
             if let (Some(l), Some(b)) = (loops.as_mut(), before) {
                 let after = l.time(&pools[k], REFERENCE_SHAPE, REFERENCE_STEPS);
                 row.round_reference_seconds = vec![0.5 * (b + after)];
@@ -156,34 +175,33 @@ struct Base {
 }
 
 /// One timing: `steps` steps on `pool` (of `t` threads).
-fn time_steps<D: Dim, K: Kernel>(
-    sim: &mut Simulation<D, K, StandardTerms<D>>,
-    step: &mut (impl FnMut(&mut Simulation<D, K, StandardTerms<D>>) + Send),
+fn time_steps(
+    run: &mut dyn Stepper,
     pool: &rayon::ThreadPool,
     t: usize,
     steps: usize,
     base: Base,
 ) -> BenchResult {
-    sim.timers = Timers::default();
-    let e0 = sim.evaluations;
-    let b0 = sim.cells.builds();
-    let sim_t0 = sim.time();
+    run.reset_timers();
+    let sim_t0 = run.time();
+    let e0 = run.evaluations();
+    let b0 = run.neighbour_builds();
     let stolen0 = steal::stolen_seconds();
-    let scatter0 = sim.cells.scatter_times();
+    let scatter0 = run.scatter_times();
     let t0 = std::time::Instant::now();
     pool.install(|| {
         for _ in 0..steps {
-            step(sim);
+            run.step();
         }
     });
     let seconds = t0.elapsed().as_secs_f64();
     let steal_fraction = stolen0
         .zip(steal::stolen_seconds())
         .map(|(a, b)| steal::fraction(a, b, t, seconds));
-    let plan = pool.install(|| sim.cells.scatter_summary());
-    let evals = sim.evaluations - e0;
-    let n = sim.len();
-    let tm = &sim.timers;
+    let plan = pool.install(|| run.scatter_summary());
+    let evals = run.evaluations() - e0;
+    let n = run.len();
+    let tm = &run.timers();
     let staged =
         tm.neighbours + tm.walls + tm.renormalisation + tm.shifting + tm.pairs + tm.flow_bound;
     let per_particle = |b: Option<u64>, now: Option<u64>| {
@@ -193,20 +211,16 @@ fn time_steps<D: Dim, K: Kernel>(
     let particle_steps_per_second = n as f64 * steps as f64 / seconds;
     BenchResult {
         particles: n,
-        fluid_particles: sim
-            .kind
-            .iter()
-            .filter(|k| **k == sph_core::Kind::Fluid)
-            .count(),
+        fluid_particles: run.fluid_len(),
         steps,
         rhs_evaluations: evals,
-        neighbour_builds: sim.cells.builds() - b0,
-        mean_list_entries: sim.cells.list_len() as f64 / n as f64,
+        neighbour_builds: run.neighbour_builds() - b0,
+        mean_list_entries: run.list_len() as f64 / n as f64,
         scatter_plan: plan.map_or("serial", |p| p.kind).to_string(),
         scatter_first_phase_tasks: plan.map_or(1, |p| p.first_phase_tasks),
         scatter_second_phase_tasks: plan.map_or(0, |p| p.second_phase_tasks),
         scatter_modelled_speedup: plan.map_or(1.0, |p| p.modelled_speedup),
-        scatter_wait_fraction: sim.cells.scatter_times().waiting_since(scatter0),
+        scatter_wait_fraction: run.scatter_times().waiting_since(scatter0),
         seconds,
         particle_steps_per_second,
         rhs_evaluations_per_second: evals as f64 / seconds,
@@ -224,8 +238,8 @@ fn time_steps<D: Dim, K: Kernel>(
         round_particle_steps_per_second: vec![particle_steps_per_second],
         round_start_times: vec![sim_t0],
         round_reference_seconds: Vec::new(),
-        simulated_time: sim.time(),
-        simulated_span: sim.time() - sim_t0,
+        simulated_time: run.time(),
+        simulated_span: run.time() - sim_t0,
     }
 }
 

@@ -5,8 +5,8 @@
 //! steps; the term's share is 1 − t_without / t_whole per step.
 
 use crate::bench_scene;
-use crate::metrics::median;
 use sph_scene::{Scene, SchemeSpec};
+use sph_solver::metrics::median;
 use std::collections::BTreeMap;
 
 /// Seconds per step of `scheme` on `scene`, timed over `steps` steps from t = 0 on

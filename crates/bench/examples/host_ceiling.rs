@@ -1,15 +1,15 @@
 //! The two-thread efficiency this host gives loops of the solver's shapes, with
 //! no SPH in them: what `sph bench`'s efficiency can be held against.
 //!
-//! The five loops of [`sph_solver::host_reference`] (chain, independent,
+//! The five loops of [`sph_bench::host_reference`] (chain, independent,
 //! sqrt, gather, gather-nodiv), each timed on one and two threads.
 //!
-//! `cargo run --release -p sph-solver --example host_ceiling -- [N] [STEPS] [ROUNDS]`
+//! `cargo run --release -p sph-bench --example host_ceiling -- [N] [STEPS] [ROUNDS]`
 //! (defaults 11 000 items, 60 steps, 8 rounds; the 1- and 2-thread timings of a
 //! round run next to each other, every other round in reverse order, and the
 //! medians of the rounds are compared, as `sph bench --rounds` does).
 
-use sph_solver::host_reference::{self, HostLoops, Shape};
+use sph_bench::host_reference::{self, HostLoops, Shape};
 
 fn median(v: &mut [f64]) -> f64 {
     v.sort_by(f64::total_cmp);
