@@ -2,7 +2,7 @@
 //! itself a term (one predicted `match` per pair) and that a scheme file names
 //! by variant: `density_diffusion: Antuono(delta: 0.1)` deserialises into
 //! [`DensityDiffusion::Antuono`] holding the model type itself. A new model of a
-//! family is its own file in its crate and one line here.
+//! family is its own file in its crate, exported there, and its variant here.
 
 use serde::{Deserialize, Serialize};
 use sph_core::enum_term;
