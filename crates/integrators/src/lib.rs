@@ -31,22 +31,6 @@ pub enum IntegratorKind {
 }
 
 impl IntegratorKind {
-    /// Kebab-case name.
-    pub fn name(self) -> &'static str {
-        match self {
-            IntegratorKind::Symplectic => "symplectic",
-            IntegratorKind::PredictorCorrector => "predictor-corrector",
-            IntegratorKind::Rk4 => "rk4",
-        }
-    }
-    /// Right-hand-side evaluations per step.
-    pub fn evaluations_per_step(self) -> usize {
-        match self {
-            IntegratorKind::Symplectic => 1,
-            IntegratorKind::PredictorCorrector => 2,
-            IntegratorKind::Rk4 => 4,
-        }
-    }
     /// Default acoustic coefficient K_c of Δt_c = K_c h / c0: 1.3 for RK4 with
     /// Wendland C2 (the seed), and a conservative 0.25 for the second-order schemes.
     pub fn default_courant(self) -> f64 {
@@ -102,15 +86,6 @@ impl<D: Dim> AnyIntegrator<D> {
                 AnyIntegrator::PredictorCorrector(PredictorCorrector::default())
             }
             IntegratorKind::Rk4 => AnyIntegrator::Rk4(Rk4Frozen::default()),
-        }
-    }
-
-    /// Which kind.
-    pub fn kind(&self) -> IntegratorKind {
-        match self {
-            AnyIntegrator::Symplectic(_) => IntegratorKind::Symplectic,
-            AnyIntegrator::PredictorCorrector(_) => IntegratorKind::PredictorCorrector,
-            AnyIntegrator::Rk4(_) => IntegratorKind::Rk4,
         }
     }
 }

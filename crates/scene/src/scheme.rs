@@ -29,6 +29,24 @@ fn default_skin() -> f64 {
     0.3
 }
 
+/// Calls `$m!` with the scheme's optional model fields, the one list of them
+/// (knock-outs, parameter checks).
+macro_rules! optional_models {
+    ($m:ident) => {
+        $m!(
+            artificial_viscosity,
+            delta_sph_viscosity,
+            density_diffusion,
+            xsph,
+            density_filter,
+            shifting,
+            eddy_viscosity,
+            riemann,
+            acoustic_damper
+        )
+    };
+}
+
 /// A scheme preset, as read from `schemes/NAME.ron`: every model field holds
 /// the model type itself (its own parameters; what models share comes from the
 /// run's [`sph_core::Context`]).
@@ -148,17 +166,7 @@ impl SchemeSpec {
                 }
             )*};
         }
-        off!(
-            artificial_viscosity,
-            delta_sph_viscosity,
-            density_diffusion,
-            xsph,
-            density_filter,
-            shifting,
-            eddy_viscosity,
-            riemann,
-            acoustic_damper
-        );
+        optional_models!(off);
         out
     }
 
@@ -178,44 +186,15 @@ impl SchemeSpec {
     /// of the density diffusion, the time-step coefficients, the skin).
     pub fn check(&self) -> Vec<ParamError> {
         let mut e = Vec::new();
-        fn add(e: &mut Vec<ParamError>, path: &str, m: Option<&dyn Model>) {
-            if let Some(m) = m {
-                e.extend(m.check().into_iter().map(|x| x.within(path)));
-            }
+        macro_rules! add {
+            ($($field:ident),*) => {$(
+                if let Some(m) = &self.$field {
+                    let path = stringify!($field);
+                    e.extend(Model::check(m).into_iter().map(|x| x.within(path)));
+                }
+            )*};
         }
-        add(
-            &mut e,
-            "artificial_viscosity",
-            self.artificial_viscosity.as_ref().map(|m| m as _),
-        );
-        add(
-            &mut e,
-            "delta_sph_viscosity",
-            self.delta_sph_viscosity.as_ref().map(|m| m as _),
-        );
-        add(
-            &mut e,
-            "density_diffusion",
-            self.density_diffusion.as_ref().map(|m| m as _),
-        );
-        add(&mut e, "xsph", self.xsph.as_ref().map(|m| m as _));
-        add(
-            &mut e,
-            "density_filter",
-            self.density_filter.as_ref().map(|m| m as _),
-        );
-        add(&mut e, "shifting", self.shifting.as_ref().map(|m| m as _));
-        add(
-            &mut e,
-            "eddy_viscosity",
-            self.eddy_viscosity.as_ref().map(|m| m as _),
-        );
-        add(&mut e, "riemann", self.riemann.as_ref().map(|m| m as _));
-        add(
-            &mut e,
-            "acoustic_damper",
-            self.acoustic_damper.as_ref().map(|m| m as _),
-        );
+        optional_models!(add);
         let mut rule = |ok: bool, field: &str, message: &str| {
             if !ok {
                 e.push(ParamError::new(field, message));
