@@ -1,6 +1,6 @@
 //! The cell grid, the counting sort and neighbour enumeration.
 
-use crate::verlet::ListPart;
+use crate::build::ListPart;
 use rayon::prelude::*;
 use sph_core::{Dim, Vector};
 
@@ -144,7 +144,9 @@ impl Grid {
     }
 }
 
-/// Cell-linked list over a particle set.
+/// Cell-linked list over a particle set: the particles binned by cell, the
+/// Verlet list built from the bins, the plan of the parallel scatter pass over
+/// that list, and the motion since the build that decides when to rebuild.
 #[derive(Clone, Debug)]
 pub struct CellList<D: Dim> {
     /// The grid.
@@ -153,60 +155,90 @@ pub struct CellList<D: Dim> {
     pub radius: f64,
     /// Extra reach that lets the list survive small motions.
     pub skin: f64,
+    pub(crate) bins: Bins,
+    pub(crate) verlet: VerletList<D>,
+    /// Layout of the next single-sweep build (`crate::verlet`), from the last one.
+    pub(crate) layout: BuildLayout,
+    pub(crate) scatter: ScatterState,
+    motion: Motion<D>,
+}
+
+/// The particles sorted by cell (a counting sort).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Bins {
     /// First entry of each cell in `order` (length cells + 1).
     pub(crate) start: Vec<u32>,
     /// Particle indices sorted by cell.
     pub(crate) order: Vec<u32>,
     /// Cell of each particle.
     pub(crate) cell_of: Vec<u32>,
+}
+
+/// The positions at the last build and what the checks since found.
+#[derive(Clone, Debug, Default)]
+struct Motion<D: Dim> {
     /// Positions at the last build.
     x_ref: Vec<D::V>,
     builds: usize,
-    /// Verlet list: the neighbours of particle i within radius + skin are entries
-    /// `list_start[i]..list_start[i + 1]` of `list` (neighbour indices) or, when
-    /// every neighbour index is within ±32 767 of its particle's, of `list16`
-    /// (offsets j − i), with periodic shift codes in `list_shift`.
-    pub(crate) list_start: Vec<u32>,
+    /// Largest displacement since the build at the last [`CellList::check_rebuild`].
+    disp_last: f64,
+    /// A check predicted that the list expires before the next one
+    /// ([`CellList::rebuild_ahead`]).
+    ahead: bool,
+}
+
+/// The Verlet list: the neighbours of particle i within radius + skin are
+/// entries `start[i]..start[i + 1]` of `list` (neighbour indices) or, when
+/// every neighbour index is within ±32 767 of its particle's, of `list16`
+/// (offsets j − i), with periodic shift codes in `shift`.
+#[derive(Clone, Debug)]
+pub(crate) struct VerletList<D: Dim> {
+    pub(crate) start: Vec<u32>,
     pub(crate) list: Vec<u32>,
     pub(crate) list16: Vec<i16>,
-    pub(crate) list_shift: Vec<u8>,
+    pub(crate) shift: Vec<u8>,
+    /// Periodic shift per code (code = Σ_a 3^a (s_a + 1), s_a ∈ {−1, 0, 1}).
+    pub(crate) shifts: [D::V; 27],
     /// Whether the current list is `list16`.
     pub(crate) compact: bool,
     /// Whether `list16` may be used (see [`CellList::set_compact_list`]).
     pub(crate) allow_compact: bool,
-    /// Largest |j − i| of the current Verlet list.
+    /// Largest |j − i| of the current list.
     pub(crate) max_offset: usize,
-    /// Largest ring distance min(|j − i|, n − |j − i|) of the current Verlet
-    /// list: small for a periodic set, whose wrap-around pairs join its two ends.
+    /// Largest ring distance min(|j − i|, n − |j − i|) of the current list:
+    /// small for a periodic set, whose wrap-around pairs join its two ends.
     pub(crate) ring_offset: usize,
-    /// Reach of each particle in the current Verlet list: the largest index it
+    /// Reach of each particle in the current list: the largest index it
     /// writes in a scatter pass, max(i, largest entry j) (`crate::pass`).
-    pub(crate) list_reach: Vec<u32>,
-    /// The scatter plan of the current list for a thread count, made by the build.
-    pub(crate) list_plan: Option<(usize, crate::pass::Plan)>,
+    pub(crate) reach: Vec<u32>,
+    pub(crate) valid: bool,
+    /// The swept particles' lists hold only the pairs a scatter pass visits
+    /// ([`CellList::build_half_list`]).
+    pub(crate) half: bool,
+}
+
+/// How the last list build laid its entries out, for the next one.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct BuildLayout {
+    /// The parts of a single-sweep build.
+    pub(crate) parts: Vec<ListPart>,
+    /// Sweeps of the cells the last build took (1, or 2 when it counted first).
+    pub(crate) sweeps: u32,
+}
+
+/// What the parallel scatter pass over the current list uses.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct ScatterState {
+    /// The plan of the current list for a thread count, made by the build.
+    pub(crate) plan: Option<(usize, crate::pass::Plan)>,
     /// The particles a scatter pass sweeps, one bit each
     /// ([`CellList::build_list_swept`]).
     pub(crate) swept_bits: Vec<u64>,
     /// Running sum of the list entries of the swept particles at the start of
     /// each block of 64 particles, and at n.
     pub(crate) swept_blocks: Vec<u32>,
-    /// Layout of the next single-sweep build (`crate::verlet`), from the last build.
-    pub(crate) list_parts: Vec<ListPart>,
-    /// Sweeps of the cells the last list build took (1, or 2 when it counted first).
-    pub(crate) list_sweeps: u32,
-    /// Periodic shift per code (code = Σ_a 3^a (s_a + 1), s_a ∈ {−1, 0, 1}).
-    pub(crate) shifts: [D::V; 27],
-    pub(crate) list_valid: bool,
-    /// The swept particles' lists hold only the pairs a scatter pass visits
-    /// ([`CellList::build_half_list`]).
-    pub(crate) half: bool,
     /// Time of the parallel scatter phases ([`CellList::scatter_times`]).
-    pub(crate) scatter_clock: crate::clock::ScatterClock,
-    /// Largest displacement since the build at the last [`CellList::check_rebuild`].
-    disp_last: f64,
-    /// A check predicted that the list expires before the next one
-    /// ([`CellList::rebuild_ahead`]).
-    ahead: bool,
+    pub(crate) clock: crate::clock::ScatterClock,
 }
 
 impl<D: Dim> CellList<D> {
@@ -217,42 +249,43 @@ impl<D: Dim> CellList<D> {
             grid,
             radius,
             skin,
-            start: vec![0; cells + 1],
-            order: Vec::new(),
-            cell_of: Vec::new(),
-            x_ref: Vec::new(),
-            builds: 0,
-            list_start: Vec::new(),
-            list: Vec::new(),
-            list16: Vec::new(),
-            list_shift: Vec::new(),
-            compact: false,
-            allow_compact: true,
-            max_offset: 0,
-            ring_offset: 0,
-            list_reach: Vec::new(),
-            list_plan: None,
-            swept_bits: Vec::new(),
-            swept_blocks: Vec::new(),
-            list_parts: Vec::new(),
-            list_sweeps: 0,
-            shifts: [D::V::ZERO; 27],
-            list_valid: false,
-            half: false,
-            scatter_clock: Default::default(),
-            disp_last: 0.0,
-            ahead: false,
+            bins: Bins {
+                start: vec![0; cells + 1],
+                ..Default::default()
+            },
+            verlet: VerletList {
+                start: Vec::new(),
+                list: Vec::new(),
+                list16: Vec::new(),
+                shift: Vec::new(),
+                shifts: [D::V::ZERO; 27],
+                compact: false,
+                allow_compact: true,
+                max_offset: 0,
+                ring_offset: 0,
+                reach: Vec::new(),
+                valid: false,
+                half: false,
+            },
+            layout: BuildLayout::default(),
+            scatter: ScatterState::default(),
+            motion: Motion {
+                x_ref: Vec::new(),
+                builds: 0,
+                disp_last: 0.0,
+                ahead: false,
+            },
         }
     }
 
     /// Number of builds so far.
     pub fn builds(&self) -> usize {
-        self.builds
+        self.motion.builds
     }
 
     /// Cell-sorted particle order of the last build (new index k holds particle `order()[k]`).
     pub fn order(&self) -> &[u32] {
-        &self.order
+        &self.bins.order
     }
 
     /// True when some particle moved more than half the skin since the last build.
@@ -264,9 +297,9 @@ impl<D: Dim> CellList<D> {
     /// The largest squared displacement since the last build (`None` when the
     /// particle count changed).
     fn max_displacement2(&self, x: &[D::V]) -> Option<f64> {
-        (self.x_ref.len() == x.len()).then(|| {
+        (self.motion.x_ref.len() == x.len()).then(|| {
             x.par_iter()
-                .zip(self.x_ref.par_iter())
+                .zip(self.motion.x_ref.par_iter())
                 .with_min_len(4096)
                 .map(|(a, b)| (*a - *b).norm2())
                 .reduce(|| 0.0, f64::max)
@@ -289,24 +322,25 @@ impl<D: Dim> CellList<D> {
             return true;
         }
         let d = d2.sqrt();
-        let grown = d + (d - self.disp_last).max(0.0);
-        self.disp_last = d;
-        self.ahead |= grown > 0.5 * self.skin;
+        let grown = d + (d - self.motion.disp_last).max(0.0);
+        self.motion.disp_last = d;
+        self.motion.ahead |= grown > 0.5 * self.skin;
         false
     }
 
     /// Whether a [`CellList::check_rebuild`] since the last build predicted that
     /// the list expires before the next check.
     pub fn rebuild_ahead(&self) -> bool {
-        self.ahead
+        self.motion.ahead
     }
 
     /// Bins the particles (counting sort by cell). Positions must already be wrapped.
     pub fn build(&mut self, x: &[D::V]) {
         let n = x.len();
         let g = &self.grid;
-        self.cell_of.resize(n, 0);
-        self.cell_of
+        self.bins.cell_of.resize(n, 0);
+        self.bins
+            .cell_of
             .par_iter_mut()
             .zip(x.par_iter())
             .with_min_len(4096)
@@ -315,49 +349,50 @@ impl<D: Dim> CellList<D> {
         // (start[c] = end of cell c), then place the particles from the last,
         // decrementing, which leaves start[c] at the first entry of cell c and the
         // particles of a cell in increasing index.
-        let cells = self.start.len() - 1;
-        self.start.iter_mut().for_each(|c| *c = 0);
-        for &c in &self.cell_of {
-            self.start[c as usize] += 1;
+        let cells = self.bins.start.len() - 1;
+        self.bins.start.iter_mut().for_each(|c| *c = 0);
+        for &c in &self.bins.cell_of {
+            self.bins.start[c as usize] += 1;
         }
         for k in 1..cells {
-            self.start[k] += self.start[k - 1];
+            self.bins.start[k] += self.bins.start[k - 1];
         }
-        self.start[cells] = n as u32;
-        self.order.resize(n, 0);
-        for (i, &c) in self.cell_of.iter().enumerate().rev() {
-            let slot = &mut self.start[c as usize];
+        self.bins.start[cells] = n as u32;
+        self.bins.order.resize(n, 0);
+        for (i, &c) in self.bins.cell_of.iter().enumerate().rev() {
+            let slot = &mut self.bins.start[c as usize];
             *slot -= 1;
-            self.order[*slot as usize] = i as u32;
+            self.bins.order[*slot as usize] = i as u32;
         }
-        self.x_ref.clear();
-        self.x_ref.extend_from_slice(x);
-        self.disp_last = 0.0;
-        self.ahead = false;
-        self.builds += 1;
-        self.list_valid = false;
-        self.list_plan = None;
+        self.motion.x_ref.clear();
+        self.motion.x_ref.extend_from_slice(x);
+        self.motion.disp_last = 0.0;
+        self.motion.ahead = false;
+        self.motion.builds += 1;
+        self.verlet.valid = false;
+        self.scatter.plan = None;
     }
 
     /// Records that the caller permuted its particle arrays by [`CellList::order`]:
     /// the list now refers to the new indices.
     pub fn reordered(&mut self, x_new: &[D::V]) {
-        let n = self.order.len();
+        let n = self.bins.order.len();
         let mut k = 0usize;
         for c in 0..self.grid.cells() {
-            let end = self.start[c + 1] as usize;
+            let end = self.bins.start[c + 1] as usize;
             while k < end {
-                self.cell_of[k] = c as u32;
+                self.bins.cell_of[k] = c as u32;
                 k += 1;
             }
         }
         debug_assert_eq!(k, n);
-        self.order
+        self.bins
+            .order
             .iter_mut()
             .enumerate()
             .for_each(|(k, o)| *o = k as u32);
-        self.x_ref.clear();
-        self.x_ref.extend_from_slice(x_new);
+        self.motion.x_ref.clear();
+        self.motion.x_ref.extend_from_slice(x_new);
     }
 
     /// Calls `f(j, r)` for every particle j with `pre(j)` and |r| < radius, r = p −
@@ -412,8 +447,8 @@ impl<D: Dim> CellList<D> {
                 };
                 for &(c0, c1, sx) in &xrange[..nr] {
                     let code = sign(sx) + 3 * sign(sy) + 9 * sign(sz);
-                    let lo = self.start[c0] as usize;
-                    let hi = self.start[c1 + 1] as usize;
+                    let lo = self.bins.start[c0] as usize;
+                    let hi = self.bins.start[c1 + 1] as usize;
                     let mut shift = D::V::ZERO;
                     let periodic_shift = sx != 0.0 || sy != 0.0 || sz != 0.0;
                     if periodic_shift {
@@ -426,7 +461,7 @@ impl<D: Dim> CellList<D> {
                         }
                     }
                     for k in lo..hi {
-                        let j = self.order[k] as usize;
+                        let j = self.bins.order[k] as usize;
                         if !pre(j) {
                             continue;
                         }
@@ -453,7 +488,7 @@ impl<D: Dim> CellList<D> {
     #[inline(always)]
     pub(crate) fn cell_coords(&self, i: usize) -> [usize; 3] {
         let g = &self.grid;
-        let c = self.cell_of[i] as usize;
+        let c = self.bins.cell_of[i] as usize;
         [c % g.n[0], (c / g.n[0]) % g.n[1], c / (g.n[0] * g.n[1])]
     }
 }

@@ -11,6 +11,7 @@
 //! parallel over particles (each particle gathers from its neighbours and
 //! writes only its own output, so there are no data races).
 
+mod build;
 mod clock;
 mod grid;
 mod pass;

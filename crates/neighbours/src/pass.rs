@@ -242,7 +242,7 @@ impl<D: Dim> CellList<D> {
         pass: &P,
     ) {
         assert!(
-            self.list_valid && self.list_start.len() == f.x.len() + 1,
+            self.verlet.valid && self.verlet.start.len() == f.x.len() + 1,
             "the scatter pass needs the current Verlet list of the set"
         );
         let n = f.x.len();
@@ -268,14 +268,14 @@ impl<D: Dim> CellList<D> {
                 }
             }
             &Plan::Ring(parts) => {
-                let b = self.ring_offset.max(1);
+                let b = self.verlet.ring_offset.max(1);
                 // Cuts balanced by list entries; equal counts if that leaves a
                 // part short.
                 let mut cut = [0usize; MAX_PARTS + 1];
-                let total = self.list_start[n] as usize;
+                let total = self.verlet.start[n] as usize;
                 for (p, c) in cut.iter_mut().enumerate().take(parts) {
                     let target = (total * p / parts) as u32;
-                    *c = self.list_start[..n].partition_point(|&s| s < target);
+                    *c = self.verlet.start[..n].partition_point(|&s| s < target);
                 }
                 cut[parts] = n;
                 if (0..parts).any(|p| cut[p + 1] - cut[p] < 4 * b) {
@@ -309,10 +309,10 @@ impl<D: Dim> CellList<D> {
         (0..tasks).into_par_iter().for_each(|k| {
             let t = Instant::now();
             task(k);
-            self.scatter_clock.busy.add(t.elapsed());
+            self.scatter.clock.busy.add(t.elapsed());
         });
         let threads = rayon::current_num_threads() as u32;
-        self.scatter_clock.span.add(t0.elapsed() * threads);
+        self.scatter.clock.span.add(t0.elapsed() * threads);
     }
 
     /// The time of the parallel scatter passes so far, summed over threads:
@@ -322,8 +322,8 @@ impl<D: Dim> CellList<D> {
     /// the host) or for the pool to start them.
     pub fn scatter_times(&self) -> ScatterTimes {
         ScatterTimes {
-            busy: self.scatter_clock.busy.get(),
-            span: self.scatter_clock.span.get(),
+            busy: self.scatter.clock.busy.get(),
+            span: self.scatter.clock.span.get(),
         }
     }
 
@@ -332,10 +332,10 @@ impl<D: Dim> CellList<D> {
     /// give, the list entries of the swept particles taken as the work (`None`
     /// without a list).
     pub fn scatter_summary(&self) -> Option<ScatterSummary> {
-        if !self.list_valid {
+        if !self.verlet.valid {
             return None;
         }
-        let n = self.list_reach.len();
+        let n = self.verlet.reach.len();
         let threads = rayon::current_num_threads();
         let st = self.work_prefix();
         let total = st.at(n);
@@ -373,16 +373,16 @@ impl<D: Dim> CellList<D> {
     /// The running sum of work per particle the plans use.
     fn work_prefix(&self) -> Work<'_> {
         Work {
-            start: &self.list_start,
-            bits: &self.swept_bits,
-            blocks: &self.swept_blocks,
+            start: &self.verlet.start,
+            bits: &self.scatter.swept_bits,
+            blocks: &self.scatter.swept_blocks,
         }
     }
 
     /// The plan the list build made, or a new one where the current pool has
     /// another number of threads.
     fn current_plan(&self, n: usize) -> Cow<'_, Plan> {
-        match &self.list_plan {
+        match &self.scatter.plan {
             Some((threads, plan)) if *threads == rayon::current_num_threads() => {
                 Cow::Borrowed(plan)
             }
@@ -409,14 +409,14 @@ impl<D: Dim> CellList<D> {
             return Plan::Serial;
         }
         let most = (4 * threads).min(MAX_PARTS);
-        if !self.list_shift.is_empty() {
-            let ring = most.min(n / (4 * self.ring_offset.max(1)));
+        if !self.verlet.shift.is_empty() {
+            let ring = most.min(n / (4 * self.verlet.ring_offset.max(1)));
             if ring >= 2 {
                 return Plan::Ring(ring);
             }
         }
         let parts = most.min(n / MIN_PART);
-        if parts < 2 || self.list_reach.len() != n {
+        if parts < 2 || self.verlet.reach.len() != n {
             return Plan::Serial;
         }
         // The number of parts whose plan is estimated fastest, the work of a
@@ -427,10 +427,15 @@ impl<D: Dim> CellList<D> {
         // leave every first phase about the same work after its seam.
         let plan = (2..=parts)
             .flat_map(|p| {
-                let even = LinearPlan::new(&st, &self.list_reach, self.max_offset, p);
+                let even = LinearPlan::new(&st, &self.verlet.reach, self.verlet.max_offset, p);
                 let seam = even.mean_seam(work);
-                let fair =
-                    LinearPlan::with_seam_work(&st, &self.list_reach, self.max_offset, p, seam);
+                let fair = LinearPlan::with_seam_work(
+                    &st,
+                    &self.verlet.reach,
+                    self.verlet.max_offset,
+                    p,
+                    seam,
+                );
                 [even, fair]
             })
             .min_by_key(|p| p.cost(threads, work))
@@ -440,7 +445,7 @@ impl<D: Dim> CellList<D> {
         // for every thread.
         let colour = (2 * threads..=parts)
             .step_by(2)
-            .filter_map(|p| ColourPlan::new(&st, &self.list_reach, p))
+            .filter_map(|p| ColourPlan::new(&st, &self.verlet.reach, p))
             .min_by_key(|p| p.cost(threads, work));
         match colour {
             Some(c) if c.cost(threads, work) <= plan.cost(threads, work) => Plan::Colour(c),
