@@ -8,6 +8,13 @@ use crate::{
 struct Checker<'a> {
     src: &'a Source,
     errors: Vec<ConfigError>,
+    scene: &'a Scene,
+    /// The scene's dimension (2 or 3 once checked).
+    dim: usize,
+    /// Whether the domain's bounds are valid (the extent checks need them).
+    dom_ok: bool,
+    /// Whether the scene has a Gravity body force.
+    has_gravity: bool,
 }
 
 impl Checker<'_> {
@@ -47,6 +54,10 @@ pub fn validate(
     let mut c = Checker {
         src: ssrc,
         errors: Vec::new(),
+        scene,
+        dim: scene.dimension,
+        dom_ok: false,
+        has_gravity: false,
     };
     let dim = scene.dimension;
     c.check(dim == 2 || dim == 3, "dimension", || {
@@ -55,107 +66,175 @@ pub fn validate(
     if !(dim == 2 || dim == 3) {
         return Err(c.errors);
     }
-    let d = &scene.domain;
-    let dom_ok = c.vector(&d.min, dim, "domain.min") & c.vector(&d.max, dim, "domain.max");
-    if dom_ok {
-        for a in 0..dim {
-            c.check(d.min[a] < d.max[a], "domain.max", || {
-                format!(
-                    "expected max > min on axis {a}, found min {} and max {}",
-                    d.min[a], d.max[a]
-                )
-            });
-        }
+    c.domain();
+    c.fluid(scheme);
+    c.body_forces();
+    c.blocks();
+    c.walls(wall_layers(scene, scheme) as f64 * scene.dx);
+    c.probes();
+    c.stability();
+    // The scheme: each model checks its own parameters (`sph_core::Model`).
+    for e in scheme.check() {
+        c.errors.push(ksrc.error_at(&e.field, e.message));
     }
-    c.check(
-        d.periodic.is_empty() || d.periodic.len() == dim,
-        "domain.periodic",
-        || format!("expected {dim} flags or none, found {}", d.periodic.len()),
-    );
-    let periodic = |a: usize| d.periodic.get(a).copied().unwrap_or(false);
-    c.positive(scene.dx, "dx", "particle spacing");
-    let (lo, hi) = scheme.kernel.h_over_dx_range();
-    c.check(
-        scene.h_over_dx >= lo && scene.h_over_dx <= hi,
-        "h_over_dx",
-        || {
-            format!(
-                "expected h/dx in [{lo}, {hi}] for the {} kernel, found {}",
-                scheme.kernel.name(),
-                scene.h_over_dx
-            )
-        },
-    );
-    c.positive(scene.fluid.rho0, "fluid.rho0", "reference density");
-    match &scene.fluid.sound_speed {
-        SoundSpeed::Value(v) => c.positive(*v, "fluid.sound_speed", "sound speed"),
-        SoundSpeed::Mach { mach, velocity } => {
-            c.check(*mach > 0.0 && *mach < 1.0, "fluid.sound_speed.mach", || {
-                format!("expected a Mach number in (0, 1), found {mach}")
-            });
-            c.positive(
-                *velocity,
-                "fluid.sound_speed.velocity",
-                "reference velocity",
-            );
-        }
+    if c.errors.is_empty() {
+        Ok(())
+    } else {
+        Err(c.errors)
     }
-    c.check(
-        scene.fluid.viscosity >= 0.0 && scene.fluid.viscosity.is_finite(),
-        "fluid.viscosity",
-        || {
-            format!(
-                "expected a kinematic viscosity ≥ 0, found {}",
-                scene.fluid.viscosity
-            )
-        },
-    );
-    if let EosSpec::Tait { gamma } = scene.fluid.eos {
-        c.check(gamma >= 1.0, "fluid.eos.gamma", || {
-            format!("expected γ ≥ 1, found {gamma}")
-        });
+}
+
+/// The sections of a scene, in the order their errors are listed.
+impl<'a> Checker<'a> {
+    /// Whether coordinate `v` lies in the domain on axis `a` (always on a periodic axis).
+    fn inside(&self, v: f64, a: usize) -> bool {
+        let d = &self.scene.domain;
+        d.periodic.get(a).copied().unwrap_or(false)
+            || (v >= d.min[a] - 1e-12 && v <= d.max[a] + 1e-12)
     }
-    let mut has_gravity = false;
-    for (k, b) in scene.body_forces.iter().enumerate() {
-        match b {
-            BodyForce::Gravity(g) => {
-                has_gravity = true;
-                c.vector(g, dim, &format!("body_forces[{k}]"));
+
+    fn domain(&mut self) {
+        let (scene, dim) = (self.scene, self.dim);
+        let d = &scene.domain;
+        self.dom_ok =
+            self.vector(&d.min, dim, "domain.min") & self.vector(&d.max, dim, "domain.max");
+        if self.dom_ok {
+            for a in 0..dim {
+                self.check(d.min[a] < d.max[a], "domain.max", || {
+                    format!(
+                        "expected max > min on axis {a}, found min {} and max {}",
+                        d.min[a], d.max[a]
+                    )
+                });
             }
-            BodyForce::Central { centre, omega } => {
-                c.vector(centre, dim, &format!("body_forces[{k}].centre"));
-                c.check(
-                    omega.is_finite(),
-                    &format!("body_forces[{k}].omega"),
-                    || "expected a finite number".into(),
+        }
+        self.check(
+            d.periodic.is_empty() || d.periodic.len() == dim,
+            "domain.periodic",
+            || format!("expected {dim} flags or none, found {}", d.periodic.len()),
+        );
+    }
+
+    fn fluid(&mut self, scheme: &SchemeSpec) {
+        let scene = self.scene;
+        self.positive(scene.dx, "dx", "particle spacing");
+        let (lo, hi) = scheme.kernel.h_over_dx_range();
+        self.check(
+            scene.h_over_dx >= lo && scene.h_over_dx <= hi,
+            "h_over_dx",
+            || {
+                format!(
+                    "expected h/dx in [{lo}, {hi}] for the {} kernel, found {}",
+                    scheme.kernel.name(),
+                    scene.h_over_dx
+                )
+            },
+        );
+        self.positive(scene.fluid.rho0, "fluid.rho0", "reference density");
+        match &scene.fluid.sound_speed {
+            SoundSpeed::Value(v) => self.positive(*v, "fluid.sound_speed", "sound speed"),
+            SoundSpeed::Mach { mach, velocity } => {
+                self.check(*mach > 0.0 && *mach < 1.0, "fluid.sound_speed.mach", || {
+                    format!("expected a Mach number in (0, 1), found {mach}")
+                });
+                self.positive(
+                    *velocity,
+                    "fluid.sound_speed.velocity",
+                    "reference velocity",
                 );
             }
-            BodyForce::Relaxation {
-                min,
-                max,
-                velocity,
-                time,
-            } => {
-                let p = format!("body_forces[{k}]");
-                if c.vector(min, dim, &format!("{p}.min")) & c.vector(max, dim, &format!("{p}.max"))
-                {
-                    for a in 0..dim {
-                        c.check(min[a] < max[a], &format!("{p}.max"), || {
-                            format!("expected max > min on axis {a}")
-                        });
-                    }
+        }
+        self.check(
+            scene.fluid.viscosity >= 0.0 && scene.fluid.viscosity.is_finite(),
+            "fluid.viscosity",
+            || {
+                format!(
+                    "expected a kinematic viscosity ≥ 0, found {}",
+                    scene.fluid.viscosity
+                )
+            },
+        );
+        if let EosSpec::Tait { gamma } = scene.fluid.eos {
+            self.check(gamma >= 1.0, "fluid.eos.gamma", || {
+                format!("expected γ ≥ 1, found {gamma}")
+            });
+        }
+    }
+
+    fn body_forces(&mut self) {
+        let (scene, dim) = (self.scene, self.dim);
+        for (k, b) in scene.body_forces.iter().enumerate() {
+            match b {
+                BodyForce::Gravity(g) => {
+                    self.has_gravity = true;
+                    self.vector(g, dim, &format!("body_forces[{k}]"));
                 }
-                c.vector(velocity, dim, &format!("{p}.velocity"));
-                c.positive(*time, &format!("{p}.time"), "relaxation time τ");
+                BodyForce::Central { centre, omega } => {
+                    self.vector(centre, dim, &format!("body_forces[{k}].centre"));
+                    self.check(
+                        omega.is_finite(),
+                        &format!("body_forces[{k}].omega"),
+                        || "expected a finite number".into(),
+                    );
+                }
+                BodyForce::Relaxation {
+                    min,
+                    max,
+                    velocity,
+                    time,
+                } => {
+                    let p = format!("body_forces[{k}]");
+                    if self.vector(min, dim, &format!("{p}.min"))
+                        & self.vector(max, dim, &format!("{p}.max"))
+                    {
+                        for a in 0..dim {
+                            self.check(min[a] < max[a], &format!("{p}.max"), || {
+                                format!("expected max > min on axis {a}")
+                            });
+                        }
+                    }
+                    self.vector(velocity, dim, &format!("{p}.velocity"));
+                    self.positive(*time, &format!("{p}.time"), "relaxation time τ");
+                }
             }
         }
     }
-    c.check(!scene.blocks.is_empty(), "blocks", || {
-        "expected at least one fluid block: the scene has no fluid".into()
-    });
-    let inside = |v: f64, a: usize| periodic(a) || (v >= d.min[a] - 1e-12 && v <= d.max[a] + 1e-12);
-    for (k, b) in scene.blocks.iter().enumerate() {
-        let p = format!("blocks[{k}]");
+
+    fn blocks(&mut self) {
+        let (scene, dim) = (self.scene, self.dim);
+        let d = &scene.domain;
+        self.check(!scene.blocks.is_empty(), "blocks", || {
+            "expected at least one fluid block: the scene has no fluid".into()
+        });
+        for (k, b) in scene.blocks.iter().enumerate() {
+            let p = format!("blocks[{k}]");
+            let Some((lo, hi, vel, pres)) = self.block_extent(b, &p) else {
+                continue;
+            };
+            if self.dom_ok {
+                for a in 0..dim {
+                    self.check(self.inside(lo[a], a) && self.inside(hi[a], a), &p, || {
+                        format!("particles outside the domain: the block spans [{}, {}] on axis {a}, the domain [{}, {}]", lo[a], hi[a], d.min[a], d.max[a])
+                    });
+                }
+            }
+            self.block_velocity(vel, &p);
+            if let InitialPressure::Hydrostatic = pres {
+                self.check(self.has_gravity, &format!("{p}.pressure"), || {
+                    "a hydrostatic pressure needs a Gravity body force".into()
+                });
+            }
+        }
+    }
+
+    /// The extent, velocity and pressure of a block whose shape is valid.
+    #[allow(clippy::type_complexity)]
+    fn block_extent(
+        &mut self,
+        b: &'a Block,
+        p: &str,
+    ) -> Option<(Vec<f64>, Vec<f64>, &'a Velocity, &'a InitialPressure)> {
+        let (scene, dim) = (self.scene, self.dim);
         let (lo, hi, vel, pres) = match b {
             Block::Box {
                 min,
@@ -163,15 +242,15 @@ pub fn validate(
                 velocity,
                 pressure,
             } => {
-                if !(c.vector(min, dim, &format!("{p}.min"))
-                    & c.vector(max, dim, &format!("{p}.max")))
+                if !(self.vector(min, dim, &format!("{p}.min"))
+                    & self.vector(max, dim, &format!("{p}.max")))
                 {
-                    continue;
+                    return None;
                 }
                 for a in 0..dim {
-                    c.check(max[a] - min[a] >= scene.dx, &format!("{p}.max"), || {
-                        format!("expected the block to be at least dx = {} wide on axis {a}: it would hold no particle", scene.dx)
-                    });
+                    self.check(max[a] - min[a] >= scene.dx, &format!("{p}.max"), || {
+                            format!("expected the block to be at least dx = {} wide on axis {a}: it would hold no particle", scene.dx)
+                        });
                 }
                 (min.clone(), max.clone(), velocity, pressure)
             }
@@ -181,13 +260,13 @@ pub fn validate(
                 velocity,
                 pressure,
             } => {
-                if !(c.vector(centre, dim, &format!("{p}.centre"))
-                    & c.vector(semi_axes, dim, &format!("{p}.semi_axes")))
+                if !(self.vector(centre, dim, &format!("{p}.centre"))
+                    & self.vector(semi_axes, dim, &format!("{p}.semi_axes")))
                 {
-                    continue;
+                    return None;
                 }
                 for (a, s) in semi_axes.iter().enumerate() {
-                    c.check(*s >= 0.5 * scene.dx, &format!("{p}.semi_axes"), || {
+                    self.check(*s >= 0.5 * scene.dx, &format!("{p}.semi_axes"), || {
                         format!(
                             "expected semi-axis {a} ≥ dx/2 = {}, found {s}",
                             0.5 * scene.dx
@@ -199,26 +278,24 @@ pub fn validate(
                 (lo, hi, velocity, pressure)
             }
         };
-        if dom_ok {
-            for a in 0..dim {
-                c.check(inside(lo[a], a) && inside(hi[a], a), &p, || {
-                    format!("particles outside the domain: the block spans [{}, {}] on axis {a}, the domain [{}, {}]", lo[a], hi[a], d.min[a], d.max[a])
-                });
-            }
-        }
+        Some((lo, hi, vel, pres))
+    }
+
+    fn block_velocity(&mut self, vel: &Velocity, p: &str) {
+        let dim = self.dim;
         match vel {
             Velocity::Uniform(v) => {
-                c.vector(v, dim, &format!("{p}.velocity"));
+                self.vector(v, dim, &format!("{p}.velocity"));
             }
             Velocity::Linear { gradient, centre } => {
-                c.vector(centre, dim, &format!("{p}.velocity.centre"));
-                c.check(
+                self.vector(centre, dim, &format!("{p}.velocity.centre"));
+                self.check(
                     gradient.len() == dim && gradient.iter().all(|r| r.len() == dim),
                     &format!("{p}.velocity.gradient"),
                     || format!("expected {dim} rows of {dim} numbers"),
                 );
             }
-            Velocity::TaylorGreen { .. } => c.check(dim == 2, &format!("{p}.velocity"), || {
+            Velocity::TaylorGreen { .. } => self.check(dim == 2, &format!("{p}.velocity"), || {
                 "the Taylor–Green field is two-dimensional".into()
             }),
             Velocity::StandingWave {
@@ -227,16 +304,18 @@ pub fn validate(
                 depth,
                 ..
             } => {
-                c.check(dim == 2 && has_gravity, &format!("{p}.velocity"), || {
-                    "the standing wave is two-dimensional and needs a Gravity body force".into()
-                });
-                c.positive(
+                self.check(
+                    dim == 2 && self.has_gravity,
+                    &format!("{p}.velocity"),
+                    || "the standing wave is two-dimensional and needs a Gravity body force".into(),
+                );
+                self.positive(
                     *wavenumber,
                     &format!("{p}.velocity.wavenumber"),
                     "wavenumber",
                 );
-                c.positive(*depth, &format!("{p}.velocity.depth"), "depth");
-                c.check(
+                self.positive(*depth, &format!("{p}.velocity.depth"), "depth");
+                self.check(
                     amplitude.is_finite(),
                     &format!("{p}.velocity.amplitude"),
                     || "expected a finite amplitude".into(),
@@ -244,132 +323,132 @@ pub fn validate(
             }
             Velocity::Zero => {}
         }
-        if let InitialPressure::Hydrostatic = pres {
-            c.check(has_gravity, &format!("{p}.pressure"), || {
-                "a hydrostatic pressure needs a Gravity body force".into()
-            });
-        }
     }
-    let layers = wall_layers(scene, scheme) as f64 * scene.dx;
-    for (k, w) in scene.walls.iter().enumerate() {
-        let p = format!("walls[{k}]");
-        let (min, max, thick) = match w {
-            Wall::Tank { min, max, .. } => (min, max, layers),
-            Wall::Block { min, max, velocity } => {
-                if let Some(v) = velocity {
-                    c.vector(v, dim, &format!("{p}.velocity"));
-                }
-                (min, max, 0.0)
-            }
-            Wall::Disc { centre, radius } => {
-                c.check(dim == 2, &p, || {
-                    "a Disc wall is two-dimensional; this scene has dimension 3".into()
-                });
-                c.positive(*radius, &format!("{p}.radius"), "radius");
-                if c.vector(centre, dim, &format!("{p}.centre")) && dom_ok {
-                    for a in 0..dim {
-                        let (lo, hi) = (centre[a] - radius, centre[a] + radius);
-                        c.check(inside(lo, a) && inside(hi, a), &p, || {
-                            format!(
-                                "particles outside the domain: the disc spans [{lo}, {hi}] on axis {a}, the domain [{}, {}]",
-                                d.min[a], d.max[a]
-                            )
-                        });
+
+    /// The walls, `layers` the thickness of a tank's wall.
+    fn walls(&mut self, layers: f64) {
+        let (scene, dim) = (self.scene, self.dim);
+        let d = &scene.domain;
+        for (k, w) in scene.walls.iter().enumerate() {
+            let p = format!("walls[{k}]");
+            let (min, max, thick) = match w {
+                Wall::Tank { min, max, .. } => (min, max, layers),
+                Wall::Block { min, max, velocity } => {
+                    if let Some(v) = velocity {
+                        self.vector(v, dim, &format!("{p}.velocity"));
                     }
+                    (min, max, 0.0)
                 }
+                Wall::Disc { centre, radius } => {
+                    self.check(dim == 2, &p, || {
+                        "a Disc wall is two-dimensional; this scene has dimension 3".into()
+                    });
+                    self.positive(*radius, &format!("{p}.radius"), "radius");
+                    if self.vector(centre, dim, &format!("{p}.centre")) && self.dom_ok {
+                        for a in 0..dim {
+                            let (lo, hi) = (centre[a] - radius, centre[a] + radius);
+                            self.check(self.inside(lo, a) && self.inside(hi, a), &p, || {
+                                format!(
+                                    "particles outside the domain: the disc spans [{lo}, {hi}] on axis {a}, the domain [{}, {}]",
+                                    d.min[a], d.max[a]
+                                )
+                            });
+                        }
+                    }
+                    continue;
+                }
+            };
+            if !(self.vector(min, dim, &format!("{p}.min"))
+                & self.vector(max, dim, &format!("{p}.max")))
+                || !self.dom_ok
+            {
                 continue;
             }
-        };
-        if !(c.vector(min, dim, &format!("{p}.min")) & c.vector(max, dim, &format!("{p}.max")))
-            || !dom_ok
-        {
-            continue;
-        }
-        for a in 0..dim {
-            c.check(min[a] < max[a], &format!("{p}.max"), || {
-                format!("expected max > min on axis {a}")
-            });
-            c.check(inside(min[a] - thick, a) && inside(max[a] + thick, a), &p, || {
-                format!(
-                    "particles outside the domain: with {} wall layers the wall spans [{}, {}] on axis {a}, the domain [{}, {}]",
-                    (thick / scene.dx).round(),
-                    min[a] - thick,
-                    max[a] + thick,
-                    d.min[a],
-                    d.max[a]
-                )
-            });
-        }
-    }
-    c.positive(scene.t_end, "t_end", "end time");
-    c.positive(scene.output_interval, "output_interval", "output interval");
-    if let Some(s) = scene.snapshot_interval {
-        c.positive(s, "snapshot_interval", "snapshot interval");
-    }
-    let reserved = [
-        "time",
-        "dt",
-        "kinetic_energy",
-        "potential_energy",
-        "mass",
-        "lost_particles",
-        "lost_mass",
-        "lost_energy",
-    ];
-    for (k, pr) in scene.probes.iter().enumerate() {
-        let p = format!("probes[{k}]");
-        let name = pr.name();
-        c.check(
-            !name.is_empty() && !name.contains(','),
-            &format!("{p}.name"),
-            || "expected a non-empty name without commas".into(),
-        );
-        c.check(!reserved.contains(&name), &format!("{p}.name"), || {
-            format!("`{name}` is a built-in column of series.csv; choose another name")
-        });
-        c.check(
-            scene.probes[..k].iter().all(|q| q.name() != name),
-            &format!("{p}.name"),
-            || format!("duplicate probe name `{name}`"),
-        );
-        match pr {
-            Probe::Pressure { at, .. } => {
-                c.vector(at, dim, &format!("{p}.at"));
+            for a in 0..dim {
+                self.check(min[a] < max[a], &format!("{p}.max"), || {
+                    format!("expected max > min on axis {a}")
+                });
+                self.check(self.inside(min[a] - thick, a) && self.inside(max[a] + thick, a), &p, || {
+                    format!(
+                        "particles outside the domain: with {} wall layers the wall spans [{}, {}] on axis {a}, the domain [{}, {}]",
+                        (thick / scene.dx).round(),
+                        min[a] - thick,
+                        max[a] + thick,
+                        d.min[a],
+                        d.max[a]
+                    )
+                });
             }
-            Probe::Front { axis, .. } => c.check(*axis < dim, &format!("{p}.axis"), || {
-                format!("expected an axis below {dim}")
-            }),
-            Probe::Force { min, max, axis, .. } => {
-                c.vector(min, dim, &format!("{p}.min"));
-                c.vector(max, dim, &format!("{p}.max"));
-                c.check(*axis < dim, &format!("{p}.axis"), || {
+        }
+    }
+
+    fn probes(&mut self) {
+        let (scene, dim) = (self.scene, self.dim);
+        self.positive(scene.t_end, "t_end", "end time");
+        self.positive(scene.output_interval, "output_interval", "output interval");
+        if let Some(s) = scene.snapshot_interval {
+            self.positive(s, "snapshot_interval", "snapshot interval");
+        }
+        let reserved = [
+            "time",
+            "dt",
+            "kinetic_energy",
+            "potential_energy",
+            "mass",
+            "lost_particles",
+            "lost_mass",
+            "lost_energy",
+        ];
+        for (k, pr) in scene.probes.iter().enumerate() {
+            let p = format!("probes[{k}]");
+            let name = pr.name();
+            self.check(
+                !name.is_empty() && !name.contains(','),
+                &format!("{p}.name"),
+                || "expected a non-empty name without commas".into(),
+            );
+            self.check(!reserved.contains(&name), &format!("{p}.name"), || {
+                format!("`{name}` is a built-in column of series.csv; choose another name")
+            });
+            self.check(
+                scene.probes[..k].iter().all(|q| q.name() != name),
+                &format!("{p}.name"),
+                || format!("duplicate probe name `{name}`"),
+            );
+            match pr {
+                Probe::Pressure { at, .. } => {
+                    self.vector(at, dim, &format!("{p}.at"));
+                }
+                Probe::Front { axis, .. } => self.check(*axis < dim, &format!("{p}.axis"), || {
                     format!("expected an axis below {dim}")
-                });
-                c.check(!scene.walls.is_empty(), &p, || {
-                    "a Force probe measures the force on wall particles; the scene has no walls"
-                        .into()
-                });
+                }),
+                Probe::Force { min, max, axis, .. } => {
+                    self.vector(min, dim, &format!("{p}.min"));
+                    self.vector(max, dim, &format!("{p}.max"));
+                    self.check(*axis < dim, &format!("{p}.axis"), || {
+                        format!("expected an axis below {dim}")
+                    });
+                    self.check(!scene.walls.is_empty(), &p, || {
+                        "a Force probe measures the force on wall particles; the scene has no walls"
+                            .into()
+                    });
+                }
+                _ => {}
             }
-            _ => {}
         }
     }
-    let band = scene.stability.density_band;
-    c.check(band > 0.0 && band < 1.0, "stability.density_band", || {
-        format!("expected a fraction in (0, 1), found {band}")
-    });
-    let spray = scene.stability.spray_fraction;
-    c.check(
-        (0.0..1.0).contains(&spray),
-        "stability.spray_fraction",
-        || format!("expected a fraction in [0, 1), found {spray}"),
-    );
-    // The scheme: each model checks its own parameters (`sph_core::Model`).
-    for e in scheme.check() {
-        c.errors.push(ksrc.error_at(&e.field, e.message));
-    }
-    if c.errors.is_empty() {
-        Ok(())
-    } else {
-        Err(c.errors)
+
+    fn stability(&mut self) {
+        let scene = self.scene;
+        let band = scene.stability.density_band;
+        self.check(band > 0.0 && band < 1.0, "stability.density_band", || {
+            format!("expected a fraction in (0, 1), found {band}")
+        });
+        let spray = scene.stability.spray_fraction;
+        self.check(
+            (0.0..1.0).contains(&spray),
+            "stability.spray_fraction",
+            || format!("expected a fraction in [0, 1), found {spray}"),
+        );
     }
 }

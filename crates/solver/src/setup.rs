@@ -160,14 +160,26 @@ fn pressure_at<D: Dim>(
 
 /// Generates every particle of a scene (validated first).
 pub fn particles<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> ParticleSet<D> {
+    let mut set = ParticleSet::<D>::default();
+    fluid_blocks(scene, &mut set);
+    let layers = sph_scene::wall_layers(scene, scheme) as f64 * scene.dx;
+    walls(scene, layers, &mut set);
+    set
+}
+
+/// Whether `x` lies in the box [lo, hi].
+fn in_box<D: Dim>(x: D::V, lo: &[f64], hi: &[f64]) -> bool {
+    (0..D::N).all(|a| x.get(a) >= lo[a] && x.get(a) <= hi[a])
+}
+
+/// The fluid particles of the scene's blocks, outside the obstacles.
+fn fluid_blocks<D: Dim>(scene: &Scene, set: &mut ParticleSet<D>) {
     let dx = scene.dx;
     let vol = dx.powi(D::N as i32);
     let eos = eos_of(scene);
     let g = gravity_of::<D>(scene);
     let rho0 = scene.fluid.rho0;
-    let mut set = ParticleSet::<D>::default();
-    let in_box =
-        |x: D::V, lo: &[f64], hi: &[f64]| (0..D::N).all(|a| x.get(a) >= lo[a] && x.get(a) <= hi[a]);
+    let in_box = in_box::<D>;
     let in_obstacle = |x: D::V| {
         scene.walls.iter().any(|w| match w {
             Wall::Block { min, max, .. } => in_box(x, min, max),
@@ -237,7 +249,15 @@ pub fn particles<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> ParticleSet<D> {
             }
         }
     }
-    let layers = sph_scene::wall_layers(scene, scheme) as f64 * dx;
+}
+
+/// The wall particles of the scene's walls, a tank's `layers` thick.
+fn walls<D: Dim>(scene: &Scene, layers: f64, set: &mut ParticleSet<D>) {
+    let dx = scene.dx;
+    let vol = dx.powi(D::N as i32);
+    let eos = eos_of(scene);
+    let rho0 = scene.fluid.rho0;
+    let in_box = in_box::<D>;
     let up = D::N - 1;
     // Wall particles start at rest at ρ0; the wall pre-pass sets their p and ρ.
     let add_wall = |set: &mut ParticleSet<D>, x: D::V, u: D::V| {
@@ -253,13 +273,13 @@ pub fn particles<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> ParticleSet<D> {
                 }
                 lattice::<D>(&lo, &hi, dx, |x| {
                     if !in_box(x, min, max) {
-                        add_wall(&mut set, x, D::V::ZERO);
+                        add_wall(set, x, D::V::ZERO);
                     }
                 });
             }
             Wall::Block { min, max, velocity } => {
                 let u = velocity.as_deref().map_or(D::V::ZERO, D::from_slice);
-                lattice::<D>(min, max, dx, |x| add_wall(&mut set, x, u));
+                lattice::<D>(min, max, dx, |x| add_wall(set, x, u));
             }
             Wall::Disc { centre, radius } => {
                 // Rings at r = R − (k + ½)Δx with round(2πr/Δx) particles each, as
@@ -279,11 +299,10 @@ pub fn particles<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> ParticleSet<D> {
                         let mut x = c;
                         x.set(0, c.get(0) + r * a.cos());
                         x.set(1, c.get(1) + r * a.sin());
-                        add_wall(&mut set, x, D::V::ZERO);
+                        add_wall(set, x, D::V::ZERO);
                     }
                 }
             }
         }
     }
-    set
 }
