@@ -257,6 +257,87 @@ fn sort_escaped<D: Dim, K: Kernel, T: Shaped<D>>(
     Ok(escaped.to_vec())
 }
 
+/// The step from `t` of adaptive size `dt` that lands exactly on `target`
+/// (the next output time or the end): taken whole, cut to land, or halved
+/// when a whole step would leave a sliver before the target.
+fn landing(t: f64, dt: f64, target: f64, eps: f64) -> f64 {
+    if t + dt > target - eps {
+        (target - t).max(eps)
+    } else if t + 2.0 * dt > target {
+        0.5 * (target - t)
+    } else {
+        dt
+    }
+}
+
+/// The checks after a step: the failure, if any (particle and what), else the
+/// fluid particles to take out (lost through open sides or as spray, sorted)
+/// and how many of them are spray.
+#[allow(clippy::type_complexity)]
+fn inspect<D: Dim, K: Kernel, T: Shaped<D>>(
+    sim: &Simulation<D, K, T>,
+    settings: &RunSettings,
+    lost: &Lost,
+    fluid0: usize,
+) -> (Option<(usize, String)>, Vec<usize>, usize) {
+    let found = check(sim, settings.rho0, settings.density_band);
+    let mut failure = found.bad;
+    let mut gone = Vec::new();
+    let mut spray = 0;
+    if failure.is_none() && !found.out_of_band.is_empty() {
+        match sort_out_of_band(sim, settings, &found.out_of_band) {
+            Err(f) => failure = Some(f),
+            Ok(l) => {
+                spray = l.len();
+                gone = l;
+            }
+        }
+    }
+    if failure.is_none() && !found.escaped.is_empty() {
+        match sort_escaped(sim, &found.escaped, settings.dx) {
+            Err(f) => failure = Some(f),
+            Ok(l) => gone.extend(l),
+        }
+    }
+    if failure.is_none() && !gone.is_empty() && lost.too_many(gone.len(), fluid0) {
+        failure = Some((
+            gone[0],
+            format!(
+                "{} fluid particles lost through open sides of the domain or as spray out of the \
+                 density band, more than {} % of the fluid",
+                lost.particles + gone.len(),
+                crate::lost::MAX_LOST_FRACTION * 100.0
+            ),
+        ))
+    }
+    if failure.is_some() {
+        gone.clear();
+    }
+    gone.sort_unstable();
+    (failure, gone, spray)
+}
+
+/// Takes the particles `gone` out of the simulation and adds them to `lost`
+/// (`spray` of them left the density band).
+fn remove_lost<D: Dim, K: Kernel, T: Shaped<D>>(
+    sim: &mut Simulation<D, K, T>,
+    probes: &ProbeSet<D>,
+    lost: &mut Lost,
+    gone: &[usize],
+    spray: usize,
+) {
+    for &i in gone {
+        let s = &sim.state;
+        let (k, p) = particle_energy(probes, s.m[i], s.x[i], s.u[i]);
+        lost.particles += 1;
+        lost.mass += s.m[i];
+        lost.energy += k + p;
+    }
+    lost.out_of_band += spray;
+    lost.first_time.get_or_insert(sim.time());
+    sim.remove_particles(gone);
+}
+
 /// Runs `sim` from its current time to `settings.t_end`.
 pub fn run<D: Dim, K: Kernel, T: Shaped<D>, I: Integrator<D>, O: Observer<D> + ?Sized>(
     sim: &mut Simulation<D, K, T>,
@@ -301,64 +382,16 @@ pub fn run<D: Dim, K: Kernel, T: Shaped<D>, I: Integrator<D>, O: Observer<D> + ?
             break;
         }
         sim.begin_step();
-        let mut dt = time_step(sim, settings);
-        // Land exactly on output times and the end time.
         let target = next_out.min(next_snap).min(settings.t_end);
-        if t + dt > target - eps {
-            dt = (target - t).max(eps);
-        } else if t + 2.0 * dt > target {
-            dt = 0.5 * (target - t);
-        }
+        let dt = landing(t, time_step(sim, settings), target, eps);
         sim.set_step(dt);
         integrator.step(sim, dt);
         steps += 1;
         last_dt = dt;
         dt_range = (dt_range.0.min(dt), dt_range.1.max(dt));
-        let found = check(sim, settings.rho0, settings.density_band);
-        let mut failure = found.bad;
-        let mut gone = Vec::new();
-        let mut spray = 0;
-        if failure.is_none() && !found.out_of_band.is_empty() {
-            match sort_out_of_band(sim, settings, &found.out_of_band) {
-                Err(f) => failure = Some(f),
-                Ok(l) => {
-                    spray = l.len();
-                    gone = l;
-                }
-            }
-        }
-        if failure.is_none() && !found.escaped.is_empty() {
-            match sort_escaped(sim, &found.escaped, settings.dx) {
-                Err(f) => failure = Some(f),
-                Ok(l) => gone.extend(l),
-            }
-        }
-        if failure.is_none() && !gone.is_empty() && lost.too_many(gone.len(), fluid0) {
-            failure = Some((
-                gone[0],
-                format!(
-                    "{} fluid particles lost through open sides of the domain or as spray out of the \
-                     density band, more than {} % of the fluid",
-                    lost.particles + gone.len(),
-                    crate::lost::MAX_LOST_FRACTION * 100.0
-                ),
-            ))
-        }
-        if failure.is_some() {
-            gone.clear();
-        }
-        gone.sort_unstable();
+        let (failure, gone, spray) = inspect(sim, settings, &lost, fluid0);
         if !gone.is_empty() {
-            for &i in &gone {
-                let s = &sim.state;
-                let (k, p) = particle_energy(probes, s.m[i], s.x[i], s.u[i]);
-                lost.particles += 1;
-                lost.mass += s.m[i];
-                lost.energy += k + p;
-            }
-            lost.out_of_band += spray;
-            lost.first_time.get_or_insert(sim.time());
-            sim.remove_particles(&gone);
+            remove_lost(sim, probes, &mut lost, &gone, spray);
         }
         if let Some((i, what)) = failure {
             status = Status::Unstable;
@@ -445,7 +478,7 @@ fn snapshot<D: Dim, K: Kernel, T: Shaped<D>>(sim: &Simulation<D, K, T>) -> Snaps
         state: &sim.state,
         kind: &sim.kind,
         id: &sim.id,
-        lambda: &sim.aux.lambda,
-        free_surface: &sim.aux.free_surface,
+        lambda: &sim.aux().lambda,
+        free_surface: &sim.aux().free_surface,
     }
 }

@@ -3,22 +3,21 @@
 use crate::setup::ParticleSet;
 use rayon::prelude::*;
 use sph_core::{
-    fused_visits, permute_in_place, retain_mask, Aux, BoundCoefficients, Context, Derived, Dim,
-    Eos, EquationOfState, EvalMode, Evolved, Fields, Kind, Needs, RateArray, RatePair, Rates,
-    Shaped, State, System, Term, Vector,
+    fused_visits, permute_in_place, retain_mask, Aux, BoundCoefficients, Context, Dim, Eos,
+    EvalMode, Evolved, Fields, Kind, Needs, RatePair, Shaped, State, System, Term, Vector,
 };
 use sph_kernels::Kernel;
 use sph_neighbours::{BuildError, CellList, Grid};
-use sph_shifting::{DeltaPlus, DeltaPlusParams, FreeSurfaceDetection, FreeSurfacePass};
-use sph_terms::{AdamiWall, RenormalisationOut, WallState};
+use sph_shifting::{DeltaPlus, DeltaPlusParams, FreeSurfaceDetection};
+use sph_terms::{AdamiWall, WallState};
 use std::time::{Duration, Instant};
 
 mod prepasses;
+mod rates;
 mod system;
 
-/// Particles per block of the wall and renormalisation pre-passes (the size of
-/// their output buffers).
-const PREPASS_BLOCK: usize = 4096;
+use prepasses::Prepasses;
+use rates::RateCache;
 
 /// Geometry and closure settings of a simulation.
 #[derive(Clone, Debug)]
@@ -76,7 +75,10 @@ pub struct Timers {
     pub flow_bound: Duration,
 }
 
-/// A weakly-compressible SPH system with the term set `T`, kernel `K`, in dimension `D`.
+/// A weakly-compressible SPH system with the term set `T`, kernel `K`, in
+/// dimension `D`: the particles, the neighbour list, the pre-pass pipeline that
+/// the terms' needs select ([`Prepasses`]), the rates of the latest evaluation
+/// ([`RateCache`]) and the step's own state ([`StepState`]).
 pub struct Simulation<D: Dim, K: Kernel, T: Term<D>> {
     /// Integrated fields. Code that writes them directly (not through an
     /// integrator) calls [`System::state_changed`] afterwards: it closes the
@@ -86,8 +88,6 @@ pub struct Simulation<D: Dim, K: Kernel, T: Term<D>> {
     pub kind: Vec<Kind>,
     /// Original index of each particle (particles are reordered by cell).
     pub id: Vec<u32>,
-    /// Pre-pass results.
-    pub aux: Aux<D>,
     /// The composed terms.
     pub terms: T,
     /// The kernel.
@@ -102,46 +102,29 @@ pub struct Simulation<D: Dim, K: Kernel, T: Term<D>> {
     pub timers: Timers,
     /// What every model shares: from the kernel and `config`.
     ctx: Context,
+    /// The pre-passes and their results.
+    passes: Prepasses<D>,
+    /// The rates of the latest evaluation.
+    rates: RateCache<D>,
+    /// Time, step size and the neighbour list's bookkeeping between steps.
+    step: StepState,
+}
+
+/// What a simulation keeps between steps besides the particles.
+#[derive(Default)]
+struct StepState {
+    t: f64,
+    dt: f64,
+    /// Whether the integrator advances each particle (the fluid ones).
     advance: Vec<bool>,
-    u_visc: Vec<D::V>,
-    derived: Derived,
-    /// Q + D after a combined evaluation, Q after a split or standard-only one.
-    rates: RateArray<D>,
-    /// The frozen D of the latest split evaluation (allocated at the first).
-    frozen: RateArray<D>,
-    /// Whether `frozen` belongs to the current step (no combined evaluation since).
-    frozen_current: bool,
-    /// max |du/dt|² of the fluid in `rates` (+ `frozen`), when the evaluation
-    /// that wrote them took it (combined and split ones); `None` once the rates
-    /// change otherwise.
-    max_acc2: Option<f64>,
-    rates_valid: bool,
-    /// Index and state of every wall particle with fluid in its neighbour list,
-    /// from the latest wall pre-pass (listed anew with each neighbour list), so
-    /// that the pass's parallel split is by work.
-    wall_states: Vec<(u32, WallState<D>)>,
-    /// The other wall particles: no fluid in reach while the list lasts, so their
-    /// state, the one of an empty sum, is computed once per list
-    /// (`far_walls_due`).
-    far_walls: Vec<(u32, WallState<D>)>,
-    far_walls_due: bool,
-    renorm_out: Vec<RenormalisationOut<D>>,
+    /// The list was rebuilt in the middle of the previous step (without the
+    /// wrap and reorder that `begin_step` then does).
     rebuilt_mid_step: bool,
     /// The positions have not changed since the list check found no rebuild
     /// due (the step's next check can be skipped).
     x_checked: bool,
-    surface_pass: FreeSurfacePass,
-    delta_plus: Option<DeltaPlus>,
-    needs: Needs,
-    needs_standard: Needs,
-    evolved: Evolved,
-    t: f64,
-    dt: f64,
     /// Bit set of the in-place permutation at a rebuild.
     permuted: Vec<u64>,
-    /// Whether a fluid particle is in each particle's neighbour list (walls only).
-    near_fluid: Vec<bool>,
-    filter_out: Vec<f64>,
 }
 
 impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
@@ -156,111 +139,49 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         let skin = config.skin * radius;
         let grid = Grid::new(D::N, config.min, config.max, config.periodic, radius + skin)?;
         let n = set.len();
-        // Shifting needs the free surface. Like the diffusion D, δu is frozen through
-        // the stages of RK4 with frozen diffusion (computed in the first stage).
-        let shift_needs = if config.shifting.is_some() {
-            Needs::FREE_SURFACE.union(Needs::DELTA_U)
-        } else {
-            Needs::NONE
-        };
-        let needs = terms.needs().union(shift_needs);
-        let terms_needs_standard = terms.needs_standard();
-        let delta_plus = config.shifting.map(|s| DeltaPlus {
-            params: s.params,
-            h: kernel.h(),
-            u_ref: s.u_ref,
-            w_dx: kernel.w(s.dx),
-            rho0: config.eos.rho0(),
-        });
-        let surface_pass = FreeSurfacePass {
-            detection: config.shifting.map(|s| s.detection).unwrap_or_default(),
-            h: 0.5 * radius,
-        };
-        let evolved = terms.evolves();
         let ctx = Context {
             gravity: config.gravity,
             bounds: config.bounds,
             ..Context::new(kernel.h(), radius, config.eos, config.dx)
         };
-        let mut aux = Aux::<D>::default();
-        if needs.any(Needs::RENORMALISATION) {
-            aux.lambda = vec![1.0; n];
-        }
-        if needs.contains(Needs::L_MATRIX) {
-            aux.l_matrix = vec![Default::default(); n];
-        }
-        let zeros = |on: bool| if on { vec![D::V::ZERO; n] } else { Vec::new() };
-        aux.grad_rho = zeros(needs.contains(Needs::GRAD_RHO));
-        aux.grad_p = zeros(needs.contains(Needs::GRAD_P));
-        aux.normal = zeros(needs.contains(Needs::FREE_SURFACE));
-        aux.delta_u = zeros(needs.contains(Needs::DELTA_U));
-        if needs.contains(Needs::FREE_SURFACE) {
-            aux.free_surface = vec![false; n];
-        }
-        if needs.contains(Needs::SURFACE_REGION) {
-            aux.surface_region = vec![false; n];
-        }
-        if needs.contains(Needs::GRAD_U) {
-            aux.grad_u = vec![Default::default(); n];
-        }
-        if needs.contains(Needs::DIV_U) {
-            aux.div_u = vec![0.0; n];
-        }
-        if needs.contains(Needs::STRAIN) {
-            aux.strain = vec![0.0; n];
-        }
-        let advance = set.kind.iter().map(|k| *k == Kind::Fluid).collect();
+        let evolved = terms.evolves();
         let mut sim = Simulation {
-            u_visc: set.state.u.clone(),
-            derived: Derived::default(),
+            passes: Prepasses::new(&terms, &kernel, &config, &set.state.u),
+            rates: RateCache::new(evolved, n),
+            step: StepState {
+                advance: set.kind.iter().map(|k| *k == Kind::Fluid).collect(),
+                ..Default::default()
+            },
             state: set.state,
             kind: set.kind,
             id: (0..n as u32).collect(),
-            aux,
             terms,
             kernel,
             cells: CellList::new(grid, radius, skin),
             evaluations: 0,
             timers: Timers::default(),
             ctx,
-            advance,
-            rates: {
-                let mut r = RateArray::new(evolved);
-                r.resize(n);
-                r
-            },
-            frozen: RateArray::new(evolved),
-            frozen_current: false,
-            max_acc2: None,
-            rates_valid: false,
-            wall_states: Vec::new(),
-            far_walls: Vec::new(),
-            far_walls_due: true,
-            renorm_out: if needs.any(Needs::RENORMALISATION) {
-                vec![Default::default(); PREPASS_BLOCK.min(n.max(1))]
-            } else {
-                Vec::new()
-            },
-            rebuilt_mid_step: false,
-            x_checked: false,
-            surface_pass,
-            delta_plus,
             config,
-            needs,
-            needs_standard: terms_needs_standard,
-            evolved,
-            t: 0.0,
-            dt: 0.0,
-            permuted: Vec::new(),
-            near_fluid: Vec::new(),
-            filter_out: Vec::new(),
         };
         sim.begin_step();
         sim.state_changed();
         let eos = sim.config.eos;
-        sim.derived
+        sim.passes
+            .derived
             .update(&sim.state.rho, &sim.state.p, &sim.state.m, &eos);
         Ok(sim)
+    }
+
+    /// Pre-pass results (renormalisation, gradients, free surface, δu; empty
+    /// where no term needs them).
+    pub fn aux(&self) -> &Aux<D> {
+        &self.passes.aux
+    }
+
+    /// The pre-pass results to write (a test that sets them by hand; the next
+    /// evaluation computes them again).
+    pub fn aux_mut(&mut self) -> &mut Aux<D> {
+        &mut self.passes.aux
     }
 
     /// Number of particles.
@@ -275,7 +196,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
 
     /// Fields this term set integrates.
     pub fn evolved(&self) -> Evolved {
-        self.evolved
+        self.rates.evolved
     }
 
     /// What every model of the run shares (h, the kernel's support, c0, ρ0, the
@@ -292,22 +213,22 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
     /// Declares the size of the step about to be taken (read by terms through
     /// [`Fields::dt`]).
     pub fn set_step(&mut self, dt: f64) {
-        self.dt = dt;
+        self.step.dt = dt;
     }
 
     /// Puts back the start of a failed step from the integrator's snapshot
     /// ([`State::restore_from`]), with the pressure closure and the walls'
     /// extrapolated state recomputed from it.
     pub fn restore(&mut self, snap: &State<D>) {
-        self.state.restore_from(snap, self.evolved);
-        self.far_walls_due = true;
+        self.state.restore_from(snap, self.rates.evolved);
+        self.passes.walls.far_due = true;
         self.state_changed();
         self.wall_pass();
     }
 
     /// The δ⁺ shifting, when on.
     pub fn shifting(&self) -> Option<&DeltaPlus> {
-        self.delta_plus.as_ref()
+        self.passes.delta_plus.as_ref()
     }
 
     /// A copy of the rates of the latest evaluation, per particle: `q` as in
@@ -317,19 +238,10 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
     pub fn rates(&self) -> Vec<RatePair<D>> {
         (0..self.len())
             .map(|i| RatePair {
-                q: self.rates.get(i),
-                d: self.frozen_rate(i),
+                q: self.rates.latest.get(i),
+                d: self.rates.frozen_rate(i),
             })
             .collect()
-    }
-
-    /// The frozen D of particle `i` in the current step, or zero.
-    fn frozen_rate(&self, i: usize) -> Rates<D> {
-        if self.frozen_current {
-            self.frozen.get(i)
-        } else {
-            Rates::ZERO
-        }
     }
 
     /// Called before each step: when the neighbour list is stale, wraps periodic
@@ -340,7 +252,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         // do both now.
         // A check in the last step may have found the list about to expire: the
         // rebuild is taken here, with the reorder, not in the next evaluation.
-        if !self.rebuilt_mid_step && !self.cells.rebuild_ahead() && !self.list_check_due() {
+        if !self.step.rebuilt_mid_step && !self.cells.rebuild_ahead() && !self.list_check_due() {
             return;
         }
         self.rebuild();
@@ -351,31 +263,30 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
     /// fresh (kick-drift-kick's second half does not move them, and RK4's step
     /// evaluates at the positions `begin_step` checked).
     fn list_check_due(&mut self) -> bool {
-        if self.x_checked {
+        if self.step.x_checked {
             return false;
         }
         let due = self.cells.check_rebuild(&self.state.x);
-        self.x_checked = !due;
+        self.step.x_checked = !due;
         due
     }
 
     /// Wraps periodic positions, rebuilds the list and reorders every
     /// per-particle array by cell.
     fn rebuild(&mut self) {
-        self.rebuilt_mid_step = false;
-        self.x_checked = false;
+        self.step.rebuilt_mid_step = false;
+        self.step.x_checked = false;
         let t0 = Instant::now();
         let g = self.cells.grid.clone();
         self.state.x.par_iter_mut().for_each(|x| g.wrap(x, D::N));
         self.cells.build(&self.state.x);
         let order = self.cells.order();
-        let done = &mut self.permuted;
+        let done = &mut self.step.permuted;
         self.state.permute(order, done);
         permute_in_place(&mut self.kind, order, done);
         permute_in_place(&mut self.id, order, done);
-        permute_in_place(&mut self.advance, order, done);
+        permute_in_place(&mut self.step.advance, order, done);
         self.rates.permute(order, done);
-        self.frozen.permute(order, done);
         self.cells.reordered(&self.state.x);
         self.build_list();
         self.timers.neighbours += t0.elapsed();
@@ -397,12 +308,10 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         self.state.retain(&keep);
         retain_mask(&mut self.kind, &keep);
         retain_mask(&mut self.id, &keep);
-        retain_mask(&mut self.advance, &keep);
-        retain_mask(&mut self.u_visc, &keep);
+        retain_mask(&mut self.step.advance, &keep);
+        retain_mask(&mut self.passes.u_visc, &keep);
         self.rates.retain(&keep);
-        self.frozen.retain(&keep);
-        self.max_acc2 = None;
-        self.aux.retain(&keep);
+        self.passes.aux.retain(&keep);
         self.rebuild();
         self.state_changed();
         self.wall_pass();
@@ -426,9 +335,11 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         if self.config.wall.is_none() {
             return;
         }
-        self.near_fluid.resize(self.kind.len(), true);
+        self.passes.walls.near_fluid.resize(self.kind.len(), true);
         let (cells, kind) = (&self.cells, &self.kind);
-        self.near_fluid
+        self.passes
+            .walls
+            .near_fluid
             .par_iter_mut()
             .enumerate()
             .with_min_len(1024)
@@ -438,19 +349,19 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
                         .list_any(i, |j| kind[j] == Kind::Fluid)
                         .unwrap_or(true);
             });
-        self.wall_states.clear();
-        self.far_walls.clear();
+        self.passes.walls.near.clear();
+        self.passes.walls.far.clear();
         for (i, k) in self.kind.iter().enumerate() {
             if *k == Kind::Wall {
                 let entry = (i as u32, WallState::default());
-                if self.near_fluid[i] {
-                    self.wall_states.push(entry);
+                if self.passes.walls.near_fluid[i] {
+                    self.passes.walls.near.push(entry);
                 } else {
-                    self.far_walls.push(entry);
+                    self.passes.walls.far.push(entry);
                 }
             }
         }
-        self.far_walls_due = true;
+        self.passes.walls.far_due = true;
     }
 
     /// Whether the fluid particles' neighbour lists hold only the pairs the fused
@@ -460,23 +371,23 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
     /// passes that run now and then (density filters, wall forces of the
     /// probes) then visit the cells.
     fn half_list(&self) -> bool {
-        self.needs == Needs::NONE && !self.terms.has_flow_bound()
+        self.passes.needs == Needs::NONE && !self.terms.has_flow_bound()
     }
 
     pub(crate) fn fields(&self) -> Fields<'_, D> {
         Fields {
             x: &self.state.x,
             u: &self.state.u,
-            u_visc: &self.u_visc,
+            u_visc: &self.passes.u_visc,
             rho: &self.state.rho,
             p: &self.state.p,
             m: &self.state.m,
             kind: &self.kind,
-            derived: &self.derived,
-            aux: &self.aux,
-            near_fluid: &self.near_fluid,
-            t: self.t,
-            dt: self.dt,
+            derived: &self.passes.derived,
+            aux: &self.passes.aux,
+            near_fluid: &self.passes.walls.near_fluid,
+            t: self.step.t,
+            dt: self.step.dt,
             ctx: self.ctx,
         }
     }
@@ -488,10 +399,10 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         let t0 = Instant::now();
         let n = self.len();
         if mode == EvalMode::Split {
-            self.frozen.resize(n);
+            self.rates.frozen.resize(n);
         }
-        let mut rates = std::mem::take(&mut self.rates);
-        let mut frozen = std::mem::take(&mut self.frozen);
+        let mut rates = std::mem::take(&mut self.rates.latest);
+        let mut frozen = std::mem::take(&mut self.rates.frozen);
         let a2 = self.terms.with_shape(crate::fused::RhsVisitor {
             cells: &self.cells,
             kernel: &self.kernel,
@@ -500,15 +411,15 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
             rates: &mut rates,
             frozen: &mut frozen,
         });
-        self.rates = rates;
-        self.frozen = frozen;
+        self.rates.latest = rates;
+        self.rates.frozen = frozen;
         match mode {
-            EvalMode::Split => self.frozen_current = true,
-            EvalMode::Combined => self.frozen_current = false,
+            EvalMode::Split => self.rates.frozen_current = true,
+            EvalMode::Combined => self.rates.frozen_current = false,
             EvalMode::StandardOnly => {}
         }
         // A standard-only evaluation's bound would lack the frozen D.
-        self.max_acc2 = (mode != EvalMode::StandardOnly).then_some(a2);
+        self.rates.max_acc2 = (mode != EvalMode::StandardOnly).then_some(a2);
         self.timers.pairs += t0.elapsed();
     }
 
@@ -533,14 +444,14 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
     /// Largest |du/dt| over fluid particles in the latest rates (taken by the
     /// pair pass that wrote them where it could).
     pub fn max_acceleration(&self) -> f64 {
-        if let Some(a2) = self.max_acc2 {
+        if let Some(a2) = self.rates.max_acc2 {
             return a2.sqrt();
         }
         (0..self.len())
             .into_par_iter()
             .with_min_len(4096)
             .filter(|&i| self.kind[i] == Kind::Fluid)
-            .map(|i| (self.rates.get(i).du + self.frozen_rate(i).du).norm2())
+            .map(|i| (self.rates.latest.get(i).du + self.rates.frozen_rate(i).du).norm2())
             .reduce(|| 0.0, f64::max)
             .sqrt()
     }

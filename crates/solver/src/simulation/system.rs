@@ -18,7 +18,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> System<D> for Simulation<D, K, T> {
             let t0 = Instant::now();
             let g = self.cells.grid.clone();
             self.state.x.par_iter_mut().for_each(|x| g.wrap(x, D::N));
-            self.rebuilt_mid_step = true;
+            self.step.rebuilt_mid_step = true;
             self.cells.build(&self.state.x);
             self.build_list();
             self.timers.neighbours += t0.elapsed();
@@ -27,34 +27,34 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> System<D> for Simulation<D, K, T> {
         if self.config.wall.is_some() {
             self.wall_pass();
         } else {
-            self.u_visc.copy_from_slice(&self.state.u);
+            self.passes.u_visc.copy_from_slice(&self.state.u);
         }
-        self.derived
+        self.passes
+            .derived
             .update(&self.state.rho, &self.state.p, &self.state.m, &eos);
         // Stages that skip the frozen D skip the pre-passes only D needs.
         let needs = match mode {
-            EvalMode::StandardOnly => self.needs_standard,
-            _ => self.needs,
+            EvalMode::StandardOnly => self.passes.needs_standard,
+            _ => self.passes.needs,
         };
-        self.renormalisation_pass(needs);
-        self.shifting_pass(needs);
+        self.run_prepasses(needs);
         self.pair_pass(mode);
         self.evaluations += 1;
-        self.rates_valid = mode == EvalMode::Combined;
+        self.rates.valid = mode == EvalMode::Combined;
     }
 
     fn rates_valid(&self) -> bool {
-        self.rates_valid
+        self.rates.valid
     }
 
     fn parts(&mut self) -> Parts<'_, D> {
         Parts {
             state: &mut self.state,
-            rates: &self.rates,
-            frozen: self.frozen_current.then_some(&self.frozen),
-            advance: &self.advance,
-            evolved: self.evolved,
-            closure: (!self.evolved.p).then_some(self.config.eos),
+            rates: &self.rates.latest,
+            frozen: self.rates.frozen_current.then_some(&self.rates.frozen),
+            advance: &self.step.advance,
+            evolved: self.rates.evolved,
+            closure: (!self.rates.evolved.p).then_some(self.config.eos),
         }
     }
 
@@ -63,8 +63,8 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> System<D> for Simulation<D, K, T> {
     }
 
     fn state_changed(&mut self) {
-        self.x_checked = false;
-        if !self.evolved.p {
+        self.step.x_checked = false;
+        if !self.rates.evolved.p {
             let eos = self.config.eos;
             let kind = &self.kind;
             self.state
@@ -79,35 +79,35 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> System<D> for Simulation<D, K, T> {
                     }
                 });
         }
-        self.rates_valid = false;
+        self.rates.valid = false;
     }
 
     fn state_advanced(&mut self, moved_x: bool) {
         // The integrator applied the closure (`Parts::closure`) as it wrote.
-        self.rates_valid = false;
-        self.x_checked &= !moved_x;
+        self.rates.valid = false;
+        self.step.x_checked &= !moved_x;
     }
 
     fn take_rates(&mut self, into: &mut RateArray<D>) {
         // The next evaluation zeroes and writes every entry (`RhsScatter::new`).
-        if into.len() == self.rates.len() && into.stored() == self.rates.stored() {
-            std::mem::swap(into, &mut self.rates);
-            self.rates_valid = false;
-            self.max_acc2 = None;
+        if into.len() == self.rates.latest.len() && into.stored() == self.rates.latest.stored() {
+            std::mem::swap(into, &mut self.rates.latest);
+            self.rates.valid = false;
+            self.rates.max_acc2 = None;
         } else {
-            into.copy_from(&self.rates);
+            into.copy_from(&self.rates.latest);
         }
     }
 
     fn keep_rates(&mut self) {
-        self.rates_valid = true;
+        self.rates.valid = true;
     }
 
     fn time(&self) -> f64 {
-        self.t
+        self.step.t
     }
 
     fn set_time(&mut self, t: f64) {
-        self.t = t;
+        self.step.t = t;
     }
 }

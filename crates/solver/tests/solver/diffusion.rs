@@ -118,7 +118,7 @@ proptest! {
         let (mut max_a, mut max_m) = (0.0f64, 0.0f64);
         for i in 0..sa.len() {
             // Every particle whose renormalisation matrix is well conditioned.
-            if sa.aux.lambda[i] > 0.3 {
+            if sa.aux().lambda[i] > 0.3 {
                 max_a = max_a.max(sa.rates()[i].q.drho.abs());
             }
             if inner(sm.state.x[i]) {
@@ -131,7 +131,7 @@ proptest! {
         let sf = sim_in(set(&j, 20, false, linear), (FatehiManzari { beta: 1.0 },), false, true);
         let scale_f = DT * C0 * C0 * (a.abs() + b.abs()) / H;
         for i in 0..sg.len() {
-            if sg.aux.lambda[i] > 0.3 {
+            if sg.aux().lambda[i] > 0.3 {
                 prop_assert!(sg.rates()[i].q.drho.abs() <= 1e-9 * scale, "Green: |D| = {}", sg.rates()[i].q.drho);
                 prop_assert!(sf.rates()[i].q.drho.abs() <= 1e-9 * scale_f, "Fatehi: |D| = {}", sf.rates()[i].q.drho);
             }

@@ -51,7 +51,7 @@ fn sheared<T: Shaped<D2>>(terms: T) -> Simulation<D2, WendlandC2, T> {
 fn uniform_shear_gives_the_particle_bound_of_each_term() {
     let v = viscosity();
     let mut s = sheared((Continuity, v));
-    for &d in &s.aux.strain {
+    for &d in &s.aux().strain {
         assert_relative_eq!(d, SHEAR, max_relative = 1e-10);
     }
     let expected = 0.125 * H * H / ((v.cs * DX).powi(2) * SHEAR);
@@ -72,7 +72,7 @@ fn one_strained_particle_bounds_the_step_through_its_pairs() {
     let d = diffusion();
     let mut s = sheared((Continuity, d));
     let outlier = ROWS / 2 * N + N / 2;
-    for (k, e) in s.aux.strain.iter_mut().enumerate() {
+    for (k, e) in s.aux_mut().strain.iter_mut().enumerate() {
         *e = if k == outlier { 40.0 } else { 1.0 };
     }
     let c = (d.c_delta * DX).powi(2);

@@ -126,7 +126,7 @@ proptest! {
             for (i, r) in sim.rates().iter().enumerate() {
                 if rec == Reconstruction::FirstOrder {
                     first_order = first_order.max(r.q.du.length());
-                } else if sim.aux.lambda[i] > 0.3 {
+                } else if sim.aux().lambda[i] > 0.3 {
                     prop_assert!(r.q.drho.abs() <= 1e-9 * scale_rho, "{rec:?}: dρ/dt = {}", r.q.drho);
                     prop_assert!(r.q.du.length() <= 1e-9 * scale_u, "{rec:?}: du/dt = {}", r.q.du);
                 }

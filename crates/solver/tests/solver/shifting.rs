@@ -118,7 +118,12 @@ fn disorder<T: Shaped<D2>>(s: &Simulation<D2, WendlandC2, T>) -> f64 {
 fn a_perfect_lattice_is_not_shifted() {
     let mut s = sim(lattice(&[], N, 0.0), (Continuity,), false, true);
     s.evaluate(EvalMode::Combined);
-    let max = s.aux.delta_u.iter().map(|d| d.length()).fold(0.0, f64::max);
+    let max = s
+        .aux()
+        .delta_u
+        .iter()
+        .map(|d| d.length())
+        .fold(0.0, f64::max);
     assert!(max < 1e-12 * U, "max |δu| = {max:e}");
 }
 
@@ -137,7 +142,7 @@ fn shifting_reduces_a_random_perturbation() {
     let dt = 0.25 * H / U;
     for _ in 0..40 {
         s.evaluate(EvalMode::Combined);
-        let du = s.aux.delta_u.clone();
+        let du = s.aux().delta_u.clone();
         for (x, d) in s.state.x.iter_mut().zip(&du) {
             *x += *d * dt;
         }
@@ -162,7 +167,7 @@ fn free_surface_particles_are_never_shifted_across_the_surface() {
     let (mut surface, mut tangential, mut frozen) = (0, 0, 0);
     for i in 0..s.len() {
         let y = s.state.x[i].y;
-        let fs = s.aux.free_surface[i];
+        let fs = s.aux().free_surface[i];
         // The slab is free at its top and its bottom.
         let depth = (top - y).min(y);
         if depth < 0.5 * DX {
@@ -175,12 +180,12 @@ fn free_surface_particles_are_never_shifted_across_the_surface() {
         );
         if fs {
             surface += 1;
-            let du = s.aux.delta_u[i];
-            if s.aux.lambda[i] < 0.4 {
+            let du = s.aux().delta_u[i];
+            if s.aux().lambda[i] < 0.4 {
                 assert_eq!(du, DVec2::ZERO);
                 frozen += 1;
             } else {
-                let n = s.aux.normal[i].normalize_or_zero();
+                let n = s.aux().normal[i].normalize_or_zero();
                 assert!(
                     n.dot(du).abs() <= 1e-12 * du.length().max(1e-300),
                     "normal part {:e}",
@@ -233,7 +238,7 @@ fn shifting_over_a_floor(near_walls: NearWalls) -> Vec<(f64, DVec2, DVec2)> {
     };
     (0..s.len())
         .filter(|&i| s.kind[i] == Kind::Fluid)
-        .map(|i| (s.state.x[i].y, s.aux.delta_u[i], wall_direction(i)))
+        .map(|i| (s.state.x[i].y, s.aux().delta_u[i], wall_direction(i)))
         .collect()
 }
 
@@ -320,7 +325,7 @@ fn the_ale_density_term_vanishes_for_a_uniform_density() {
     set.state.rho.iter_mut().for_each(|r| *r = 1000.0);
     // A free slab: the sum Σ_j ∇W_ij V_j is large at its faces.
     let mut s = sim(set, (QuasiLagrangian { mass: false },), true, false);
-    for (k, d) in s.aux.delta_u.iter_mut().enumerate() {
+    for (k, d) in s.aux_mut().delta_u.iter_mut().enumerate() {
         *d = DVec2::new((k as f64).sin(), (k as f64).cos()) * 0.1;
     }
     s.evaluate(EvalMode::Combined);
@@ -351,7 +356,7 @@ fn ale_rates(
         QuasiLagrangian { mass },
     );
     let mut s = sim(set, terms, false, false);
-    for (d, (a, b)) in s.aux.delta_u.iter_mut().zip(shift) {
+    for (d, (a, b)) in s.aux_mut().delta_u.iter_mut().zip(shift) {
         *d = DVec2::new(*a, *b) * 0.05;
     }
     s.evaluate(EvalMode::Combined);

@@ -63,8 +63,8 @@ fn rates(
         .filter(|&i| s.kind[i] == Kind::Fluid)
         .map(|i| {
             let y = s.state.x[i].y;
-            let region = s.aux.surface_region.get(i).copied().unwrap_or(false);
-            let fs = s.aux.free_surface.get(i).copied().unwrap_or(false);
+            let region = s.aux().surface_region.get(i).copied().unwrap_or(false);
+            let fs = s.aux().free_surface.get(i).copied().unwrap_or(false);
             ((top - y).min(y), rates[i].q.du, fs, region)
         })
         .collect()
@@ -127,7 +127,7 @@ fn the_region_is_the_free_surface_and_its_neighbours() {
     for shifting in [false, true] {
         let (s, radius) = slab(-100.0, PressureForm::Sum, true, shifting);
         let fluid: Vec<usize> = (0..s.len()).filter(|&i| s.kind[i] == Kind::Fluid).collect();
-        let fs = &s.aux.free_surface;
+        let fs = &s.aux().free_surface;
         let mut inside = 0;
         for &i in &fluid {
             let near = fluid.iter().any(|&j| {
@@ -135,8 +135,8 @@ fn the_region_is_the_free_surface_and_its_neighbours() {
                 r.x -= r.x.round(); // periodic in x, unit length
                 j != i && fs[j] && r.length() < radius
             });
-            assert_eq!(s.aux.surface_region[i], fs[i] || near, "particle {i}");
-            inside += s.aux.surface_region[i] as usize;
+            assert_eq!(s.aux().surface_region[i], fs[i] || near, "particle {i}");
+            inside += s.aux().surface_region[i] as usize;
         }
         assert!(
             inside > 0 && inside < fluid.len(),
