@@ -11,12 +11,12 @@ compare CASE *ARGS:
 
 # The test suite (what CI runs)
 test:
-    cargo test --workspace --release
+    cargo test --workspace --profile ci
 
 # Formatting and lints, as CI checks them
 lint:
     cargo fmt --all --check
-    cargo clippy --workspace --all-targets --release -- -D warnings
+    cargo clippy --workspace --all-targets --profile ci -- -D warnings
 
 # Particle-steps per second on the dam break (dx = 0.01), 1 and 2 threads
 bench *ARGS:
