@@ -2,12 +2,10 @@
 //! itself a term (one predicted `match` per pair) and that a scheme file names
 //! by variant: `density_diffusion: Antuono(delta: 0.1)` deserialises into
 //! [`DensityDiffusion::Antuono`] holding the model type itself. A new model of a
-//! family is its own file in its crate, exported there, and its variant here;
-//! a model defined outside the workspace registers its name instead
-//! ([`crate::registry`]) and needs no variant.
+//! family is its own file in its crate, exported there, and its variant here.
 
 use serde::{Deserialize, Serialize};
-use sph_core::{enum_term, SharedTerm};
+use sph_core::enum_term;
 use sph_diffusion::{
     Antuono, DeltaSphViscosity, Edac, FatehiManzari, Ferrari, Fourtakas, Green, MolteniColagrossi,
 };
@@ -42,16 +40,12 @@ enum_term!(
         /// `riemann` field.
         #[serde(skip)]
         Riemann(RiemannSph),
-        /// A model a program registered ([`crate::registry`]): a scheme file
-        /// selects it by its registered name.
-        #[serde(skip)]
-        Registered(SharedTerm),
     }
 );
 
 enum_term!(
     /// Numerical viscosity in the momentum equation.
-    #[derive(Copy, PartialEq)]
+    #[derive(PartialEq)]
     pub NumericalViscosity {
         /// Monaghan–Gingold (approaching pairs only).
         MonaghanGingold(ArtificialViscosity),

@@ -9,14 +9,12 @@
 //!    the kernel's range, fluid present and inside the domain, ...).
 
 mod families;
-pub mod registry;
 pub mod ron_index;
 mod scene;
 mod scheme;
 mod validate;
 
 pub use families::{DensityDiffusion, NumericalViscosity};
-pub use registry::{register_density_diffusion, registered_density_diffusion};
 pub use scene::*;
 pub use scheme::*;
 pub use validate::{validate, wall_layers};

@@ -84,8 +84,8 @@ pub struct SchemeSpec {
     #[serde(default)]
     pub delta_sph_viscosity: Option<DeltaSphViscosity>,
     /// Diffusion in the continuity equation, or EDAC's pressure equation (off when
-    /// absent); a built-in model or one registered by name ([`crate::registry`]).
-    #[serde(default, deserialize_with = "crate::registry::density_diffusion")]
+    /// absent).
+    #[serde(default)]
     pub density_diffusion: Option<DensityDiffusion>,
     /// XSPH velocity correction (off when absent).
     #[serde(default)]

@@ -14,8 +14,8 @@ use sph_terms::{
 };
 
 /// A model of the scheme, when its parameters switch it on.
-fn on<M: Model + Clone>(m: &Option<M>) -> Option<M> {
-    m.as_ref().filter(|m| m.is_on()).cloned()
+fn on<M: Model + Copy>(m: &Option<M>) -> Option<M> {
+    m.filter(|m| m.is_on())
 }
 
 /// Builds the preset term set: only what the scene and scheme switch on.

@@ -13,7 +13,7 @@ use sph_terms::{
 };
 
 /// The term set of the scheme presets.
-#[derive(Clone, Debug)]
+#[derive(Copy, Clone, Debug)]
 pub struct StandardTerms<D: Dim> {
     /// Continuity equation.
     pub continuity: Continuity,
@@ -50,7 +50,7 @@ impl<D: Dim> StandardTerms<D> {
         PressureGradient,
         Option<NumericalViscosity>,
         Option<MorrisViscosity>,
-        &Option<DensityDiffusion>,
+        Option<DensityDiffusion>,
         (
             Option<Xsph>,
             Option<QuasiLagrangian>,
@@ -64,7 +64,7 @@ impl<D: Dim> StandardTerms<D> {
             self.pressure,
             self.numerical,
             self.laminar,
-            &self.diffusion,
+            self.diffusion,
             (self.xsph, self.ale, self.damper),
             self.gravity,
             (self.central, self.relaxation),
@@ -84,7 +84,7 @@ impl<D: Dim> Shaped<D> for StandardTerms<D> {
         // Gravity, XSPH, the ALE terms and the acoustic damper share a tuple element:
         // each off slot is a predicted branch.
         let g = (self.gravity, self.xsph, self.ale, self.damper);
-        match (self.numerical, self.laminar, self.diffusion.clone()) {
+        match (self.numerical, self.laminar, self.diffusion) {
             (None, None, None) => v.visit(&(c, p, g, cf)),
             (Some(a), None, None) => v.visit(&(c, p, a, g, cf)),
             (None, Some(l), None) => v.visit(&(c, p, l, g, cf)),

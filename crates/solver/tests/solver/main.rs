@@ -11,7 +11,6 @@ mod diffusion;
 mod hydrostatic;
 mod les_bound;
 mod lost;
-mod registered;
 mod riemann;
 mod scatter;
 mod scheme;

@@ -36,7 +36,7 @@ fn dambreak(dx: &str) -> Scene {
 fn builders() -> BTreeMap<&'static str, Scheme> {
     let av = ArtificialViscosity { alpha: 0.02 };
     let dsv = DeltaSphViscosity { alpha: 0.02 };
-    let antuono = || DensityDiffusion::Antuono(Antuono { delta: 0.1 });
+    let antuono = DensityDiffusion::Antuono(Antuono { delta: 0.1 });
     let shifting = |form| ShiftingSpec {
         form,
         ..Default::default()
@@ -119,13 +119,13 @@ fn builders() -> BTreeMap<&'static str, Scheme> {
             "delta-sph",
             rk4("delta-sph")
                 .delta_sph_viscosity(dsv)
-                .density_diffusion(antuono()),
+                .density_diffusion(antuono),
         ),
         (
             "delta-plus",
             rk4("delta-plus")
                 .delta_sph_viscosity(dsv)
-                .density_diffusion(antuono())
+                .density_diffusion(antuono)
                 .shifting(shifting(AdvectionForm::Plain)),
         ),
         (
@@ -133,7 +133,7 @@ fn builders() -> BTreeMap<&'static str, Scheme> {
             rk4("delta-plus-consistent")
                 .wall_suction(false)
                 .delta_sph_viscosity(dsv)
-                .density_diffusion(antuono())
+                .density_diffusion(antuono)
                 .shifting(shifting(AdvectionForm::Consistent)),
         ),
         (
@@ -141,7 +141,7 @@ fn builders() -> BTreeMap<&'static str, Scheme> {
             rk4("delta-plus-acoustic-damper")
                 .wall_suction(false)
                 .delta_sph_viscosity(dsv)
-                .density_diffusion(antuono())
+                .density_diffusion(antuono)
                 .shifting(shifting(AdvectionForm::Consistent))
                 .acoustic_damper(AcousticDamper { alpha2: 0.5 }),
         ),
@@ -150,7 +150,7 @@ fn builders() -> BTreeMap<&'static str, Scheme> {
             rk4("delta-ale")
                 .wall_suction(false)
                 .delta_sph_viscosity(dsv)
-                .density_diffusion(antuono())
+                .density_diffusion(antuono)
                 .shifting(shifting(AdvectionForm::Ale)),
         ),
         (
