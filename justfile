@@ -28,7 +28,7 @@ schemes:
 
 # Every preset on a validation case (hydrostatic | dambreak), table written to validation/CASE/results.md
 study CASE:
-    cargo run --release -p sph-solver --example diffusion_study -- {{CASE}} --write
+    cargo run --release -p sph-compare --example diffusion_study -- {{CASE}} --write
 
 # Cost per particle-step from 10⁴ to 10⁶ particles (2D dam break) and 10⁵ in 3D,
 # 1 and 2 threads, timed from rest, the host's reference loop beside each round

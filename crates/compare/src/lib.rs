@@ -5,17 +5,12 @@
 //! ([`report`], [`plot`]); [`validate`] judges runs against a case's pass
 //! thresholds. The `sph compare` and `sph validate` commands are thin layers over this.
 
-pub mod acoustics;
 pub mod cases;
-pub mod cylinder;
-pub mod drops;
-pub mod flows;
 pub mod jobs;
 pub mod plot;
 pub mod references;
 pub mod report;
 pub mod stability;
-pub mod standing_wave;
 pub mod validate;
 
 pub use cases::{Case, Curve, CurvePlot, Scores};

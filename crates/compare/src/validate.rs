@@ -3,6 +3,7 @@
 //!
 //! ```ron
 //! Validate(
+//!     case: DamBreak,                  // how the runs are scored (crate::cases::CaseKind)
 //!     quick: (dx: 0.04, t_end: 1.2),   // the set CI runs
 //!     full: (dx: 0.02),
 //!     checks: [
@@ -19,6 +20,7 @@
 //! `[min, max]`. Figures: the case's metrics (see [`crate::cases`]),
 //! `energy_error`, `noise_index`, and `mass_drift` (its absolute value).
 
+use crate::cases::CaseKind;
 use crate::jobs::RunRow;
 use serde::{Deserialize, Serialize};
 
@@ -27,6 +29,9 @@ use serde::{Deserialize, Serialize};
 #[serde(deny_unknown_fields)]
 #[serde(rename = "Validate")]
 pub struct ValidateSpec {
+    /// How the case's runs are scored (default: `Generic`).
+    #[serde(default)]
+    pub case: CaseKind,
     /// Resolution and end time of the quick set.
     pub quick: Level,
     /// Resolution and end time of the full set.

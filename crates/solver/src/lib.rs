@@ -11,8 +11,6 @@
 //!   from scratch (see `examples/`).
 
 mod assemble;
-pub mod channel_flows;
-pub mod drops;
 mod flow_bound;
 mod fused;
 pub mod lost;
@@ -25,10 +23,7 @@ pub mod scheme;
 pub mod setup;
 pub mod simulation;
 pub mod slots;
-pub mod taylor_green;
 
-pub use channel_flows::ChannelFlow;
-pub use drops::{DropState, FreeDrop};
 pub use lost::Lost;
 pub use probes::{hydrostatic_scales, wall_force, Diagnostics, HydrostaticScales, ProbeSet};
 pub use recorder::{FluidFields, Recorder, RestFigures};
@@ -37,7 +32,6 @@ pub use runner::{run, Observer, Outcome, RunSettings, SceneObserver, Snapshot, S
 pub use scheme::{IntegratorChoice, Own, Scheme, SchemeRun, WithTerms};
 pub use setup::ParticleSet;
 pub use simulation::{ShiftingConfig, SimConfig, Simulation, Timers};
-pub use taylor_green::{TaylorGreen, TaylorGreenErrors};
 
 use sph_core::{BoundCoefficients, Dim, Eos, Shaped, TermInfo, D2, D3};
 use sph_integrators::Integrator;

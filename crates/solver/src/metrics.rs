@@ -1,10 +1,5 @@
 //! Figures computed from the recorded time series of a run.
 //!
-//! **Surge-front error** of a dam break against a reference (T, Z) curve
-//! (Koshizuka & Oka 1996: T = t √(2g/L), Z = z/L, L the initial column width): the
-//! mean over the reference points with T ≤ T_max of |Z(T) − Z_ref|, Z(T) linearly
-//! interpolated in the run's front series ([`front_error`]).
-//!
 //! **Pressure noise index** of a pressure probe: the RMS of the pressure minus its
 //! centred moving average, scaled by the hydrostatic pressure ρ0 g H of the
 //! initial fluid height,
@@ -86,55 +81,6 @@ pub fn pressure_noise(
     out
 }
 
-/// Reads a two-column reference file (`#` comments, whitespace-separated).
-pub fn read_reference(text: &str) -> Result<Vec<(f64, f64)>, String> {
-    let mut out = Vec::new();
-    for (k, line) in text.lines().enumerate() {
-        let line = line.trim();
-        if line.is_empty() || line.starts_with('#') {
-            continue;
-        }
-        let v: Vec<f64> = line
-            .split_whitespace()
-            .map(|w| w.parse::<f64>())
-            .collect::<Result<_, _>>()
-            .map_err(|e| format!("line {}: {e}", k + 1))?;
-        if v.len() < 2 {
-            return Err(format!("line {}: expected two columns", k + 1));
-        }
-        out.push((v[0], v[1]));
-    }
-    Ok(out)
-}
-
-/// Mean |Z(T) − Z_ref| over the reference points with T ≤ `t_max` (scaled time),
-/// for a front series x_front(t) of a column of width `l` released at x = 0 under
-/// gravity `g`; `None` when the run does not reach a reference point.
-pub fn front_error(
-    t: &[f64],
-    front: &[f64],
-    l: f64,
-    g: f64,
-    reference: &[(f64, f64)],
-    t_max: f64,
-) -> Option<f64> {
-    let scale = (2.0 * g / l).sqrt();
-    let (mut sum, mut n) = (0.0, 0usize);
-    for &(tr, zr) in reference.iter().filter(|(tr, _)| *tr <= t_max) {
-        let k = t.iter().position(|&tk| tk * scale >= tr)?;
-        let z = if k == 0 {
-            front[0] / l
-        } else {
-            let (t0, t1) = (t[k - 1] * scale, t[k] * scale);
-            let w = if t1 > t0 { (tr - t0) / (t1 - t0) } else { 1.0 };
-            (front[k - 1] + w * (front[k] - front[k - 1])) / l
-        };
-        sum += (z - zr).abs();
-        n += 1;
-    }
-    (n > 0).then(|| sum / n as f64)
-}
-
 /// The median of a list (the mean of the middle two for an even length; NaN
 /// when empty).
 pub fn median(mut v: Vec<f64>) -> f64 {
@@ -182,28 +128,6 @@ pub fn up_crossing_period(t: &[f64], v: &[f64], level: f64) -> Option<f64> {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
-
-    #[test]
-    fn the_front_error_of_the_reference_itself_is_zero_and_of_a_shift_is_the_shift() {
-        let reference = vec![(0.0, 1.0), (1.0, 1.5), (2.0, 2.5), (3.0, 3.5)];
-        let scale = (2.0f64 * 9.81).sqrt();
-        let t: Vec<f64> = (0..=400).map(|k| k as f64 * 0.01 / scale).collect();
-        // Piecewise linear through the reference, sampled finely.
-        let z = |tt: f64| {
-            let tt = tt * scale;
-            if tt < 1.0 {
-                1.0 + 0.5 * tt
-            } else {
-                1.5 + (tt - 1.0)
-            }
-        };
-        let front: Vec<f64> = t.iter().map(|&tt| z(tt)).collect();
-        let e = front_error(&t, &front, 1.0, 9.81, &reference, 3.1).unwrap();
-        assert!(e < 1e-9, "{e}");
-        let ahead: Vec<f64> = front.iter().map(|f| f + 0.2).collect();
-        let e = front_error(&t, &ahead, 1.0, 9.81, &reference, 3.1).unwrap();
-        assert_relative_eq!(e, 0.2, max_relative = 1e-9);
-    }
 
     fn series(f: impl Fn(f64) -> f64) -> (Vec<f64>, Vec<f64>) {
         let t: Vec<f64> = (0..4000).map(|k| k as f64 * 1e-3).collect();

@@ -16,6 +16,5 @@ mod scatter;
 mod scheme;
 mod shifting;
 mod step_paths;
-mod taylor_green;
 mod tensile_control;
 mod walls;

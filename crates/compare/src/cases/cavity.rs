@@ -1,184 +1,18 @@
-//! The viscous-flow cases: plane Couette and Poiseuille start-up against the series
-//! solutions of Morris, Fox & Zhu 1997 ([`sph_solver::ChannelFlow`]), and the
-//! lid-driven cavity against the centre-line profiles of Ghia, Ghia & Shin 1982
-//! (J. Comput. Phys. 48:387–411, Tables I and II).
+//! The lid-driven cavity (`Cavity`) against the centre-line profiles of Ghia, Ghia &
+//! Shin 1982 (J. Comput. Phys. 48:387–411, Tables I and II;
+//! `validation/cavity/ghia_1982_*.txt`).
 //!
-//! Channel figures: `l1_velocity`, the L1 error of v_x over the fluid at the last
-//! snapshot over the steady peak speed, and `l1_velocity_max`, the largest of it
-//! over every snapshot of the start-up. Curves: the final profile v_x(y) and the
-//! mid-channel speed against time, each with the series solution.
-//!
-//! Cavity figures: `l1_u` and `l1_v`, the mean |u − u_Ghia| along the vertical
-//! centre line and |v − v_Ghia| along the horizontal one, over the lid speed U, at
-//! Ghia's points more than Δx from the walls; `centreline_error`, their mean. The
-//! velocity at a point is a distance-weighted mean of the fluid particles within
-//! 1.5 Δx, weights (1 − r/1.5Δx)². Ghia's column is the one of Re = U L/ν.
+//! Figures: `l1_u` and `l1_v`, the mean |u − u_Ghia| along the vertical centre line
+//! and |v − v_Ghia| along the horizontal one, over the lid speed U, at Ghia's points
+//! more than Δx from the walls; `centreline_error`, their mean. The velocity at a
+//! point is a distance-weighted mean of the fluid particles within 1.5 Δx, weights
+//! (1 − r/1.5Δx)². Ghia's column is the one of Re = U L/ν.
 
-use crate::cases::{Curve, CurvePlot, Scores};
-use sph_scene::{Block, BodyForce, Scene, Wall};
-use sph_solver::{ChannelFlow, FluidFields, Recorder};
+use super::channel::wall_speed;
+use super::{refined, single, CaseInfo, CaseModel, Curve, CurvePlot, Scores};
+use sph_scene::{Block, Scene};
+use sph_solver::{FluidFields, Recorder};
 use std::path::Path;
-
-/// Lower and upper face of the first fluid box along y.
-fn fluid_span(scene: &Scene) -> Option<(f64, f64)> {
-    scene.blocks.iter().find_map(|b| match b {
-        Block::Box { min, max, .. } => Some((min[1], max[1])),
-        _ => None,
-    })
-}
-
-/// The largest prescribed wall speed along x, and the lid (or plate) speed.
-fn wall_speed(scene: &Scene) -> f64 {
-    scene
-        .walls
-        .iter()
-        .filter_map(|w| match w {
-            Wall::Block {
-                velocity: Some(v), ..
-            } => v.first().copied(),
-            _ => None,
-        })
-        .fold(0.0, |a: f64, v| if v.abs() > a.abs() { v } else { a })
-}
-
-/// The channel flow of the case `name` (`couette` or `poiseuille`) and the height
-/// of its lower plate.
-pub fn channel(name: &str, scene: &Scene) -> Result<(ChannelFlow, f64), String> {
-    let (y0, y1) = fluid_span(scene).ok_or(format!("{name}: the scene has no fluid box"))?;
-    let nu = scene.fluid.viscosity;
-    if nu <= 0.0 {
-        return Err(format!("{name}: the scene needs fluid.viscosity > 0"));
-    }
-    let width = y1 - y0;
-    let flow = if name == "couette" {
-        let v0 = wall_speed(scene);
-        if v0 == 0.0 {
-            return Err("couette: no wall Block with a velocity along x".into());
-        }
-        ChannelFlow::Couette {
-            wall_speed: v0,
-            nu,
-            width,
-        }
-    } else {
-        let force: f64 = scene
-            .body_forces
-            .iter()
-            .filter_map(|b| match b {
-                BodyForce::Gravity(g) => g.first().copied(),
-                _ => None,
-            })
-            .sum();
-        if force == 0.0 {
-            return Err("poiseuille: no body force along x".into());
-        }
-        ChannelFlow::Poiseuille { force, nu, width }
-    };
-    Ok((flow, y0))
-}
-
-/// Mean x velocity of the fluid in layers of thickness Δx: (y, v_x) points.
-fn layer_profile(f: &FluidFields, y0: f64, dx: f64, layers: usize) -> Vec<(f64, f64)> {
-    let mut sum = vec![(0.0, 0usize); layers];
-    for (x, u) in f.x.iter().zip(&f.u) {
-        let k = ((x[1] - y0) / dx).floor();
-        if k >= 0.0 && (k as usize) < layers {
-            sum[k as usize].0 += u[0];
-            sum[k as usize].1 += 1;
-        }
-    }
-    sum.iter()
-        .enumerate()
-        .filter(|(_, (_, n))| *n > 0)
-        .map(|(k, (s, n))| (y0 + (k as f64 + 0.5) * dx, s / *n as f64))
-        .collect()
-}
-
-/// Scores a channel run.
-pub fn score_channel(flow: &ChannelFlow, y0: f64, scene: &Scene, rec: &Recorder, s: &mut Scores) {
-    let l = flow.width();
-    let u = flow.scale();
-    if let Some(last) = &rec.last {
-        if let Some(e) = flow.l1_error(last, y0) {
-            s.metrics.insert("l1_velocity".into(), e);
-        }
-        let layers = (l / scene.dx).round() as usize;
-        s.curves.push(Curve {
-            name: "profile".into(),
-            points: layer_profile(last, y0, scene.dx, layers)
-                .into_iter()
-                .map(|(y, v)| ((y - y0) / l, v / u))
-                .collect(),
-        });
-    }
-    let worst = rec
-        .history
-        .iter()
-        .filter(|f| f.t > 0.0)
-        .filter_map(|f| flow.l1_error(f, y0))
-        .reduce(f64::max);
-    if let Some(e) = worst {
-        s.metrics.insert("l1_velocity_max".into(), e);
-    }
-    let mid: Vec<(f64, f64)> = rec
-        .history
-        .iter()
-        .filter_map(|f| {
-            let near: Vec<f64> =
-                f.x.iter()
-                    .zip(&f.u)
-                    .filter(|(x, _)| (x[1] - y0 - 0.5 * l).abs() < scene.dx)
-                    .map(|(_, v)| v[0])
-                    .collect();
-            (!near.is_empty()).then(|| (f.t, near.iter().sum::<f64>() / near.len() as f64 / u))
-        })
-        .collect();
-    if !mid.is_empty() {
-        s.curves.push(Curve {
-            name: "start_up".into(),
-            points: mid,
-        });
-    }
-}
-
-/// The plots of a channel case.
-pub fn channel_plots(name: &str, flow: &ChannelFlow, scene: &Scene) -> Vec<CurvePlot> {
-    let l = flow.width();
-    let u = flow.scale();
-    let t_end = scene.t_end;
-    let profile = (0..=50)
-        .map(|k| {
-            let y = l * k as f64 / 50.0;
-            (y / l, flow.velocity(y, t_end) / u)
-        })
-        .collect();
-    let start = (0..=100)
-        .map(|k| {
-            let t = t_end * k as f64 / 100.0;
-            (t, flow.velocity(0.5 * l, t) / u)
-        })
-        .collect();
-    vec![
-        CurvePlot {
-            curve: "profile".into(),
-            title: format!("{name}: velocity profile at t = {t_end} s"),
-            x_label: "y / L".into(),
-            y_label: "v_x / V".into(),
-            log_y: false,
-            x_max: None,
-            references: vec![("Morris et al. 1997 series".into(), profile)],
-        },
-        CurvePlot {
-            curve: "start_up".into(),
-            title: format!("{name}: mid-channel speed"),
-            x_label: "t (s)".into(),
-            y_label: "v_x(L/2) / V".into(),
-            log_y: false,
-            x_max: None,
-            references: vec![("Morris et al. 1997 series".into(), start)],
-        },
-    ]
-}
 
 /// The lid-driven cavity: Re and Ghia's centre-line values for it.
 #[derive(Clone, Debug)]
@@ -231,7 +65,7 @@ impl Cavity {
                 Block::Box { min, max, .. } => Some((min.clone(), max.clone())),
                 _ => None,
             })
-            .ok_or("cavity: the scene has no fluid box")?;
+            .ok_or("Cavity: the scene has no fluid box")?;
         let side = max[0] - min[0];
         let lid = wall_speed(scene);
         if lid == 0.0 || scene.fluid.viscosity <= 0.0 {
@@ -270,9 +104,27 @@ impl Cavity {
         }
         (w > 0.0).then(|| s / w)
     }
+}
+
+impl CaseModel for Cavity {
+    fn ladder(&self, scene_dx: f64, quick: bool) -> Vec<f64> {
+        if quick {
+            single(scene_dx, quick)
+        } else {
+            refined(scene_dx, quick)
+        }
+    }
+
+    fn primary(&self) -> (String, String) {
+        (
+            "centreline_error".into(),
+            "centre-line velocity error / U".into(),
+        )
+    }
 
     /// Scores the last snapshot of a run.
-    pub fn score(&self, scene: &Scene, rec: &Recorder, s: &mut Scores) {
+    fn score(&self, case: &CaseInfo, rec: &Recorder, s: &mut Scores) {
+        let scene = case.scene;
         let Some(f) = &rec.last else { return };
         let (l, (x0, y0), dx) = (self.side, self.origin, scene.dx);
         let inner = |a: f64| a * l > dx && (1.0 - a) * l > dx;
@@ -323,7 +175,7 @@ impl Cavity {
     }
 
     /// The two centre-line plots.
-    pub fn plots(&self) -> Vec<CurvePlot> {
+    fn plots(&self, _: &CaseInfo) -> Vec<CurvePlot> {
         let label = format!("Ghia et al. 1982, Re = {}", self.re.round());
         vec![
             CurvePlot {
@@ -406,7 +258,12 @@ mod tests {
             ..Recorder::default()
         };
         let mut s = Scores::default();
-        c.score(&sc, &rec, &mut s);
+        let info = CaseInfo {
+            name: "cavity",
+            scene: &sc,
+            references: &[],
+        };
+        c.score(&info, &rec, &mut s);
         // The weighted mean over a 1.5Δx disc of a field linear in y between Ghia's
         // points differs from the point value only where the profile bends.
         assert!(s.metrics["l1_u"] < 5e-3, "{:?}", s.metrics);

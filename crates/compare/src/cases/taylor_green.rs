@@ -16,8 +16,16 @@
 //!   its maximum, so this figure reads 1.48 × the first);
 //! * L1 pressure error: Σ_i |(p_i − p̄) − p_e(x_i)| / N over max |p_e|, the mean p̄
 //!   removed because weakly-compressible pressure carries a free constant.
+//!
+//! As the case `TaylorGreen` these are the figures `decay_rate_error`,
+//! `decay_rate_error_max_speed`, `l1_velocity`, `l1_velocity_pysph` and
+//! `l1_pressure`, from the probes `ke` and `max_speed`; its energy error is
+//! E_k(t_end) / E_k,exact(t_end) − 1.
 
-use crate::recorder::Recorder;
+use super::{CaseInfo, CaseModel, Curve, CurvePlot, Scores};
+use sph_scene::Scene;
+use sph_solver::metrics::line_fit;
+use sph_solver::Recorder;
 use std::f64::consts::PI;
 
 /// The exact solution.
@@ -50,6 +58,15 @@ pub struct TaylorGreenErrors {
 }
 
 impl TaylorGreen {
+    /// The vortex of a scene: U = 1, Re = 1/ν, ρ0 of the fluid.
+    pub fn of(scene: &Scene) -> TaylorGreen {
+        TaylorGreen {
+            u: 1.0,
+            re: 1.0 / scene.fluid.viscosity,
+            rho0: scene.fluid.rho0,
+        }
+    }
+
     /// b = −8π²/Re.
     pub fn b(&self) -> f64 {
         -8.0 * PI * PI / self.re
@@ -74,7 +91,7 @@ impl TaylorGreen {
         if pts.len() < 3 {
             return None;
         }
-        let (slope, _, _) = crate::metrics::line_fit(&pts)?;
+        let (slope, _, _) = line_fit(&pts)?;
         Some((slope - self.b()).abs() / self.b().abs())
     }
 
@@ -85,8 +102,7 @@ impl TaylorGreen {
         if pts.len() < 3 {
             return Err("fewer than three kinetic-energy rows".into());
         }
-        let (slope, _, _) =
-            crate::metrics::line_fit(&pts).ok_or("kinetic-energy rows at a single time")?;
+        let (slope, _, _) = line_fit(&pts).ok_or("kinetic-energy rows at a single time")?;
         let last = rec.last.as_ref().ok_or("no snapshot recorded")?;
         let tl = last.t;
         let np = last.x.len() as f64;
@@ -111,6 +127,65 @@ impl TaylorGreen {
             l1_velocity_pysph: ev / mean_se,
             l1_pressure: ep / pmax,
         })
+    }
+}
+
+impl CaseModel for TaylorGreen {
+    fn ladder(&self, _: f64, quick: bool) -> Vec<f64> {
+        if quick {
+            vec![0.04]
+        } else {
+            vec![0.04, 0.02]
+        }
+    }
+
+    fn primary(&self) -> (String, String) {
+        ("l1_velocity".into(), "L1 velocity error at t_end".into())
+    }
+
+    fn plots(&self, case: &CaseInfo) -> Vec<CurvePlot> {
+        let t_end = case.scene.t_end;
+        let pts = (0..=50)
+            .map(|k| {
+                let t = t_end * k as f64 / 50.0;
+                (t, (2.0 * self.b() * t).exp())
+            })
+            .collect();
+        vec![CurvePlot {
+            curve: "kinetic_energy".into(),
+            title: "taylor-green: kinetic-energy decay".into(),
+            x_label: "t".into(),
+            y_label: "E_k / E_k(0)".into(),
+            log_y: true,
+            x_max: None,
+            references: vec![("exact e^(2bt)".into(), pts)],
+        }]
+    }
+
+    fn score(&self, _: &CaseInfo, rec: &Recorder, s: &mut Scores) {
+        if let Ok(e) = self.errors(rec, "ke") {
+            s.metrics
+                .insert("decay_rate_error".into(), e.decay_rate_error);
+            s.metrics.insert("l1_velocity".into(), e.l1_velocity);
+            s.metrics
+                .insert("l1_velocity_pysph".into(), e.l1_velocity_pysph);
+            s.metrics.insert("l1_pressure".into(), e.l1_pressure);
+        }
+        if let Some(e) = self.max_speed_decay_error(rec, "max_speed") {
+            s.metrics.insert("decay_rate_error_max_speed".into(), e);
+        }
+        let Some(ke) = rec.probe("ke") else { return };
+        let k0 = ke[0];
+        if k0 > 0.0 {
+            let t = rec.times();
+            let k1 = *ke.last().unwrap_or(&k0);
+            let tl = *t.last().unwrap_or(&0.0);
+            s.energy_error = Some(k1 / (k0 * (2.0 * self.b() * tl).exp()) - 1.0);
+            s.curves.push(Curve {
+                name: "kinetic_energy".into(),
+                points: t.iter().zip(&ke).map(|(t, e)| (*t, e / k0)).collect(),
+            });
+        }
     }
 }
 

@@ -4,7 +4,8 @@
 //! along the streamlines and dissipates several times too fast. The full study
 //! (nx = 25, 50, 100, every shifting preset) is `just study taylor-green`.
 
-use sph_solver::{Recorder, Status, TaylorGreen, TaylorGreenErrors};
+use sph_compare::cases::taylor_green::{TaylorGreen, TaylorGreenErrors};
+use sph_solver::{Recorder, Status};
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
@@ -26,11 +27,7 @@ fn errors(preset: &str) -> (TaylorGreenErrors, f64) {
         "{preset}: {:?}",
         r.outcome.reason
     );
-    let exact = TaylorGreen {
-        u: 1.0,
-        re: 1.0 / scene.fluid.viscosity,
-        rho0: scene.fluid.rho0,
-    };
+    let exact = TaylorGreen::of(&scene);
     let e = exact.errors(&rec, "ke").unwrap();
     let from_max_speed = exact.max_speed_decay_error(&rec, "max_speed").unwrap();
     eprintln!("{preset}: {e:?}, decay-rate error from the max speed {from_max_speed:.4}");

@@ -10,7 +10,7 @@
 //!   half-period extrema, in 1/s (linear theory: 2νk²);
 //! * `excess_damping`: (γ − 2νk²)/ω, the damping the scheme adds per radian.
 
-use crate::cases::{Curve, CurvePlot, Scores};
+use super::{refined, CaseInfo, CaseModel, Curve, CurvePlot, Scores};
 use sph_scene::{Block, BodyForce, Scene, Velocity};
 use sph_solver::metrics::{line_fit, up_crossing_period};
 use sph_solver::Recorder;
@@ -62,11 +62,21 @@ impl StandingWave {
                 }),
                 _ => None,
             })
-            .ok_or_else(|| "standing-wave: no fluid Box with a StandingWave velocity".into())
+            .ok_or_else(|| "StandingWave: no fluid Box with a StandingWave velocity".into())
+    }
+}
+
+impl CaseModel for StandingWave {
+    fn ladder(&self, scene_dx: f64, quick: bool) -> Vec<f64> {
+        refined(scene_dx, quick)
+    }
+
+    fn primary(&self) -> (String, String) {
+        ("period_error".into(), "|T − T_linear| / T_linear".into())
     }
 
     /// Scores the probe `eta`.
-    pub fn score(&self, rec: &Recorder, s: &mut Scores) {
+    fn score(&self, _: &CaseInfo, rec: &Recorder, s: &mut Scores) {
         let (Some(eta), t) = (rec.probe("eta"), rec.times()) else {
             return;
         };
@@ -115,7 +125,8 @@ impl StandingWave {
     }
 
     /// The surface-elevation plot with linear theory.
-    pub fn plots(&self, scene: &Scene) -> Vec<CurvePlot> {
+    fn plots(&self, case: &CaseInfo) -> Vec<CurvePlot> {
+        let scene = case.scene;
         let t_lin = 2.0 * PI / self.omega;
         let n = 400;
         let pts = (0..=n)

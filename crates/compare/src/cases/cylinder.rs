@@ -7,7 +7,7 @@
 //! [`sph_solver::wall_force`]), U the velocity of the scene's relaxation zone,
 //! D the diameter of its Disc wall, f the shedding frequency: the peak of the
 //! amplitude spectrum of C_L (detrended, Hann window, evaluated on a grid of
-//! 0.0005 U/D, finer than the bins, [`crate::acoustics::Windowed`]) between 0.05
+//! 0.0005 U/D, finer than the bins, [`super::acoustic::Windowed`]) between 0.05
 //! and 0.5 U/D. The instantaneous SPH force carries particle and acoustic noise
 //! of the order of the lift itself (the periodic box rings at c0/L_y = 1.25 U/D
 //! and its harmonics), so neither the crossings nor the extremes of C_L measure
@@ -18,8 +18,8 @@
 //! `strouhal_error` likewise. The reference values are read from the case's
 //! `reference.ron` (each with its source).
 
-use crate::acoustics::windowed;
-use crate::cases::{Curve, CurvePlot, Scores};
+use super::acoustic::windowed;
+use super::{CaseInfo, CaseModel, Curve, CurvePlot, Scores};
 use serde::Deserialize;
 use sph_scene::{BodyForce, Scene, Wall};
 use sph_solver::Recorder;
@@ -97,9 +97,23 @@ impl Cylinder {
             reference,
         })
     }
+}
+
+impl CaseModel for Cylinder {
+    fn ladder(&self, scene_dx: f64, quick: bool) -> Vec<f64> {
+        if quick {
+            vec![2.0 * scene_dx]
+        } else {
+            vec![2.0 * scene_dx, scene_dx]
+        }
+    }
+
+    fn primary(&self) -> (String, String) {
+        ("strouhal_error".into(), "|St − St_ref| / St_ref".into())
+    }
 
     /// Scores the `drag` and `lift` probes over the second half of the run.
-    pub fn score(&self, rec: &Recorder, s: &mut Scores) {
+    fn score(&self, _: &CaseInfo, rec: &Recorder, s: &mut Scores) {
         // The relaxation zone does work on the fluid: no conserved energy.
         s.energy_error = None;
         let t = rec.times();
@@ -150,7 +164,8 @@ impl Cylinder {
     }
 
     /// Drag and lift coefficients against time, with the reference levels.
-    pub fn plots(&self, scene: &Scene) -> Vec<CurvePlot> {
+    fn plots(&self, case: &CaseInfo) -> Vec<CurvePlot> {
+        let scene = case.scene;
         let t1 = scene.t_end * self.u / self.d;
         let r = &self.reference;
         // A reference level as a dotted line.

@@ -8,13 +8,14 @@
 //!   `sph_solver::metrics`);
 //! * `taylor-green`: decay-rate, L1 velocity and L1 pressure errors of plain
 //!   WCSPH, δ-SPH and the shifting presets at nx = 25, 50, 100 (see
-//!   `sph_solver::taylor_green`).
+//!   `sph_compare::cases::taylor_green`).
 //!
-//! `cargo run --release -p sph-solver --example diffusion_study -- hydrostatic [--write]`
+//! `cargo run --release -p sph-compare --example diffusion_study -- hydrostatic [--write]`
 //! (`--write` stores the table in `validation/<case>/results.md`, in place of the
 //! table there with the same header, keeping the text around it; `--only a,b`
 //! runs the named presets only, and prints their rows).
 
+use sph_compare::cases::taylor_green::TaylorGreen;
 use sph_scene::{parse_scene, parse_scheme, SchemeSpec};
 use sph_solver::{hydrostatic_scales, run_scene, Recorder, RestFigures, Status};
 use std::fmt::Write;
@@ -106,7 +107,7 @@ fn dambreak() -> String {
     let text = std::fs::read_to_string(root().join("validation/dambreak/scene.ron")).unwrap();
     let (scene, _) = parse_scene("dambreak", &text, &[]).unwrap();
     let ko = std::fs::read_to_string(root().join("validation/dambreak/koshizuka_oka_1996.txt"));
-    let ko = sph_solver::metrics::read_reference(&ko.unwrap()).unwrap();
+    let ko = sph_compare::cases::dambreak::read_reference(&ko.unwrap()).unwrap();
     let mut md = String::from(
         "| scheme | status | t_end (s) | front mean abs(ΔZ), T ≤ 3.1 | noise P1 | noise P2 | wall seconds |\n|---|---|---|---|---|---|---|\n",
     );
@@ -117,8 +118,9 @@ fn dambreak() -> String {
         let noise = sph_solver::metrics::pressure_noise(&scene, &rec.table());
         let get = |k: &str| noise.get(k).map_or("–".to_string(), |v| format!("{v:.4}"));
         let front = rec.probe("front").unwrap();
-        let dz = sph_solver::metrics::front_error(&rec.times(), &front, 1.0, 9.81, &ko, 3.1)
-            .map_or("–".to_string(), |e| format!("{e:.3}"));
+        let dz =
+            sph_compare::cases::dambreak::front_error(&rec.times(), &front, 1.0, 9.81, &ko, 3.1)
+                .map_or("–".to_string(), |e| format!("{e:.3}"));
         let status = match r.outcome.status {
             Status::Ok => "ok".to_string(),
             _ => format!("unstable at t = {:.2} s", r.outcome.t),
@@ -152,11 +154,7 @@ fn taylor_green() -> String {
     for nx in [25usize, 50, 100] {
         let set = [("dx".to_string(), format!("{}", 1.0 / nx as f64))];
         let (scene, _) = parse_scene("taylor-green", &text, &set).unwrap();
-        let exact = sph_solver::TaylorGreen {
-            u: 1.0,
-            re: 1.0 / scene.fluid.viscosity,
-            rho0: scene.fluid.rho0,
-        };
+        let exact = TaylorGreen::of(&scene);
         for (name, alpha) in names.iter().flat_map(|n| [(*n, None), (*n, Some(0.0))]) {
             let mut scheme = all.iter().find(|(n, _)| n == name).unwrap().1.clone();
             if let Some(a) = alpha {

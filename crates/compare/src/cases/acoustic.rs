@@ -19,6 +19,72 @@
 //! adds to A_p the same way for
 //! every scheme, so A_p ranks the acoustic noise the schemes leave. The particle-scale
 //! part is the noise index of `sph_solver::metrics`, reported beside it.
+//!
+//! As the case `Acoustic`: the figures `acoustic_<probe>` (A_p) and
+//! `noise_<probe>` of each pressure probe, and the probes' amplitude spectra
+//! (`spectrum_<probe>.png`, frequency over f_ac).
+
+use super::{CaseInfo, CaseModel, Curve, CurvePlot, Scores};
+use sph_scene::Probe;
+use sph_solver::{hydrostatic_scales, Recorder};
+
+/// The case scored by the acoustic content of its pressure probes.
+#[derive(Copy, Clone, Debug)]
+pub struct Acoustic;
+
+impl CaseModel for Acoustic {
+    fn probe_noise(&self) -> bool {
+        true
+    }
+
+    fn primary(&self) -> (String, String) {
+        ("acoustic_P1".into(), "acoustic RMS at P1 / ρ0gH".into())
+    }
+
+    fn plots(&self, case: &CaseInfo) -> Vec<CurvePlot> {
+        let mut v = case.probe_plots();
+        let spectra: Vec<CurvePlot> = v
+            .iter()
+            .map(|p| CurvePlot {
+                curve: format!("spectrum_{}", p.curve),
+                title: format!("{}: amplitude spectrum at {}", case.name, p.curve),
+                x_label: "f / f_ac,  f_ac = c0/(4H)".into(),
+                y_label: "amplitude / (ρ0 g H)".into(),
+                log_y: true,
+                x_max: Some(8.0),
+                references: Vec::new(),
+            })
+            .collect();
+        v.extend(spectra);
+        v
+    }
+
+    fn score(&self, case: &CaseInfo, rec: &Recorder, s: &mut Scores) {
+        let Some(sc) = hydrostatic_scales(case.scene) else {
+            return;
+        };
+        let t = rec.times();
+        let c0 = case.scene.fluid.sound_speed.c0();
+        let (lo, hi) = band(c0, sc.height);
+        let f_ac = 2.0 * lo;
+        for p in &case.scene.probes {
+            let (Probe::Pressure { name, .. }, Some(v)) = (p, rec.probe(p.name())) else {
+                continue;
+            };
+            if let Some(spec) = spectrum(&t, &v, 0.05 * sc.pressure) {
+                let a = band_rms(&spec, lo, hi) / sc.pressure;
+                s.metrics.insert(format!("acoustic_{name}"), a);
+                s.curves.push(Curve {
+                    name: format!("spectrum_{name}"),
+                    points: spec
+                        .iter()
+                        .map(|(f, a)| (f / f_ac, a / sc.pressure))
+                        .collect(),
+                });
+            }
+        }
+    }
+}
 
 /// The band [f_lo, f_hi] (Hz) of the acoustic content, from c0 and H.
 pub fn band(c0: f64, h: f64) -> (f64, f64) {
