@@ -51,6 +51,11 @@ pub struct BenchArgs {
 
 /// Runs the benchmark.
 pub fn bench(a: BenchArgs) -> ExitCode {
+    for &n in &a.threads {
+        if let Err(e) = crate::common::check_threads("--threads", Some(n)) {
+            return crate::common::fail(e);
+        }
+    }
     let mut set = a.set.clone();
     if set.is_empty() && a.scene == *"validation/dambreak/scene.ron" {
         set.push("dx=0.01".into());
@@ -133,14 +138,14 @@ pub fn bench(a: BenchArgs) -> ExitCode {
                 j["term_share"] = serde_json::json!(t);
             }
         }
-        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        crate::say!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
     } else if compare {
         print_comparison(&all, a.steps, a.warmup);
     } else {
         print_one(&all[0].0, &all[0].1, &all[0].2, a.steps, a.warmup);
     }
     if a.terms && !a.json {
-        println!(
+        crate::say!(
             "share of a step's cost per optional term (knock-out from t = 0, {} thread(s)):",
             threads[0]
         );
@@ -149,7 +154,7 @@ pub fn bench(a: BenchArgs) -> ExitCode {
                 .iter()
                 .map(|(k, x)| format!("{k} {:.1} %", 100.0 * x))
                 .collect();
-            println!("  {name:<28} {}", t.join(", "));
+            crate::say!("  {name:<28} {}", t.join(", "));
         }
     }
     ExitCode::SUCCESS
@@ -173,11 +178,12 @@ type Rows = Vec<(usize, sph_bench::BenchResult)>;
 
 fn print_comparison(all: &[(String, String, Rows)], steps: usize, warmup: f64) {
     let (scene, _, base) = &all[0];
-    println!(
+    crate::say!(
         "scene {scene}: {} particles ({} fluid); {steps} steps timed after a {warmup} s warm-up",
-        base[0].1.particles, base[0].1.fluid_particles
+        base[0].1.particles,
+        base[0].1.fluid_particles
     );
-    println!(
+    crate::say!(
         "{:<16} {:>7} {:>9} {:>10} {:>9} {:>10} {:>8} {:>7}",
         "scheme",
         "threads",
@@ -190,7 +196,7 @@ fn print_comparison(all: &[(String, String, Rows)], steps: usize, warmup: f64) {
     );
     for (_, name, rows) in all {
         for ((t, r), (_, b)) in rows.iter().zip(base) {
-            println!(
+            crate::say!(
                 "{:<16} {:>7} {:>9.3} {:>10.2} {:>9.2} {:>10.2} {:>8.1} {:>7}",
                 name,
                 t,
@@ -203,7 +209,7 @@ fn print_comparison(all: &[(String, String, Rows)], steps: usize, warmup: f64) {
             );
         }
     }
-    println!("cost/p-st: seconds per particle-step relative to {BASELINE}; cost/sim-s: seconds per simulated second relative to {BASELINE}");
+    crate::say!("cost/p-st: seconds per particle-step relative to {BASELINE}; cost/sim-s: seconds per simulated second relative to {BASELINE}");
     warn_steal(all.iter().flat_map(|(_, _, rows)| rows));
 }
 
@@ -220,7 +226,7 @@ fn warn_steal<'a>(rows: impl Iterator<Item = &'a (usize, sph_bench::BenchResult)
         .filter_map(|(_, r)| r.steal_fraction)
         .fold(0.0f64, f64::max);
     if worst > STEAL_WARNING {
-        println!(
+        crate::say!(
             "note: the host took up to {:.0} % of the timed threads' CPU time (steal): these timings measure its load too; repeat them for figures to compare",
             100.0 * worst
         );
@@ -231,18 +237,19 @@ fn warn_steal<'a>(rows: impl Iterator<Item = &'a (usize, sph_bench::BenchResult)
 const STEAL_WARNING: f64 = 0.05;
 
 fn print_one(scene: &str, scheme: &str, rows: &Rows, steps: usize, warmup: f64) {
-    println!(
+    crate::say!(
         "scene {scene} with {scheme}: {} particles ({} fluid)",
-        rows[0].1.particles, rows[0].1.fluid_particles
+        rows[0].1.particles,
+        rows[0].1.fluid_particles
     );
-    println!(
+    crate::say!(
         "timed {steps} steps from t = {warmup} s (warm-up), {} neighbour-list builds, {:.1} list entries per particle",
         rows[0].1.neighbour_builds, rows[0].1.mean_list_entries
     );
-    println!("seconds per stage of the timed steps:");
-    println!("threads  M particle-steps/s  RHS/s    neighbours  walls   renorm  shifting  pairs   bound   other   peak B/particle  data B/particle  steal %");
+    crate::say!("seconds per stage of the timed steps:");
+    crate::say!("threads  M particle-steps/s  RHS/s    neighbours  walls   renorm  shifting  pairs   bound   other   peak B/particle  data B/particle  steal %");
     for (t, r) in rows {
-        println!(
+        crate::say!(
             "{t:>7}  {:>18.3}  {:>7.1}  {:>10.3}  {:>6.3}  {:>6.3}  {:>8.3}  {:>6.3}  {:>6.3}  {:>6.3}  {:>15}  {:>15}  {:>7}",
             r.particle_steps_per_second / 1e6,
             r.rhs_evaluations_per_second,
@@ -264,7 +271,7 @@ fn print_one(scene: &str, scheme: &str, rows: &Rows, steps: usize, warmup: f64) 
         let waited = r.scatter_wait_fraction.map_or(String::new(), |w| {
             format!("; threads waited {:.1} % of its phases", 100.0 * w)
         });
-        println!(
+        crate::say!(
             "pair pass on {t} threads ({}): {} tasks, then {}; estimated speedup {:.2} (swept list entries as work){waited}",
             r.scatter_plan, r.scatter_first_phase_tasks, r.scatter_second_phase_tasks, r.scatter_modelled_speedup
         );
@@ -276,7 +283,7 @@ fn print_one(scene: &str, scheme: &str, rows: &Rows, steps: usize, warmup: f64) 
             .iter()
             .map(|x| format!("{:.3}", x / 1e6))
             .collect();
-        println!(
+        crate::say!(
             "{t} thread(s), M particle-steps/s of the {} rounds in order (the table gives the median round): {}",
             r.rounds,
             figures.join(", ")
@@ -304,7 +311,7 @@ fn print_one(scene: &str, scheme: &str, rows: &Rows, steps: usize, warmup: f64) 
         } else {
             String::new()
         };
-        println!(
+        crate::say!(
             "parallel efficiency {t1} → {tn} threads: {:.0} %{of}",
             100.0 * eff
         );
@@ -312,7 +319,7 @@ fn print_one(scene: &str, scheme: &str, rows: &Rows, steps: usize, warmup: f64) 
         // Per second of CPU time the threads received: what the host took removed.
         if let (Some(s1), Some(sn)) = (r1.steal_fraction, rn.steal_fraction) {
             if s1.max(sn) > STEAL_WARNING && s1 < 1.0 && sn < 1.0 {
-                println!(
+                crate::say!(
                     "over the CPU time the threads received (steal removed): {:.0} %",
                     100.0 * eff * (1.0 - s1) / (1.0 - sn)
                 );
@@ -346,7 +353,7 @@ fn print_reference(t1: usize, r1: &sph_bench::BenchResult, tn: usize, rn: &sph_b
             .collect::<Vec<_>>()
             .join(", ")
     };
-    println!(
+    crate::say!(
         "efficiency {t1} → {tn} threads per round, in %: the step {}; the host reference ({} items of a 21-neighbour gather, no SPH, timed before and after each timing) {}",
         percent(&step),
         sph_bench::REFERENCE_ITEMS,
@@ -368,7 +375,7 @@ fn print_reference(t1: usize, r1: &sph_bench::BenchResult, tn: usize, rn: &sph_b
             100.0 * sph_solver::metrics::median(full)
         )
     };
-    println!(
+    crate::say!(
         "rounds in which the host reference reached {:.0} %: {} of {}{in_full}; the step's efficiency over the reference's, median of all rounds: {:.2}",
         100.0 * HOST_FULL,
         n_full,

@@ -1,8 +1,6 @@
 //! `sph compare`.
 
-use crate::common::{
-    case_folder, config_errors, cores, fail, finished, scheme_names, stop_on_ctrl_c,
-};
+use crate::common::{case_folder, check_threads, config_errors, cores, fail, scheme_names, Stop};
 use crate::run;
 use clap::Args;
 use sph_compare::{run_all, Case, Job};
@@ -48,6 +46,11 @@ pub struct CompareArgs {
 /// `sph compare`: exit 0 when the comparison completed (runs that blew up are rows
 /// of it), 2 on bad input, 130 when interrupted.
 pub fn compare(a: CompareArgs) -> ExitCode {
+    if let Err(e) =
+        check_threads("--threads", a.threads).and_then(|_| check_threads("--jobs", a.jobs))
+    {
+        return fail(e);
+    }
     let Some(folder) = case_folder(&a.case) else {
         return fail(format!(
             "no case `{}`: expected a folder of validation/ with a scene.ron, or a path to one",
@@ -106,7 +109,7 @@ pub fn compare(a: CompareArgs) -> ExitCode {
     let cores = cores();
     let parallel = a.jobs.unwrap_or(cores).clamp(1, jobs.len());
     let threads = a.threads.unwrap_or((cores / parallel).max(1));
-    let stop = stop_on_ctrl_c();
+    let stop = Stop::on_signals();
     eprintln!(
         "{}: {} runs ({} schemes × dx [{}]), {parallel} at a time, {threads} thread(s) each",
         case.name,
@@ -118,11 +121,11 @@ pub fn compare(a: CompareArgs) -> ExitCode {
             .collect::<Vec<_>>()
             .join(", ")
     );
-    let mut rows = run_all(&case, &jobs, parallel, threads, stop.clone(), !a.quiet);
+    let mut rows = run_all(&case, &jobs, parallel, threads, stop.flag.clone(), !a.quiet);
     if !a.quiet {
         eprintln!("timing each scheme's terms (knock-out) ...");
     }
-    sph_compare::time_terms(&jobs, &mut rows, cores, &stop);
+    sph_compare::time_terms(&jobs, &mut rows, cores, &stop.flag);
     // The table: coarse to fine, schemes in the order asked for.
     let order = |n: &str| names.iter().position(|m| m == n).unwrap_or(usize::MAX);
     rows.sort_by(|x, y| {
@@ -130,7 +133,7 @@ pub fn compare(a: CompareArgs) -> ExitCode {
             .then(order(&x.scheme).cmp(&order(&y.scheme)))
     });
     let (primary, _) = case.primary();
-    println!("{}", sph_compare::table(&rows, &primary));
+    crate::say!("{}", sph_compare::table(&rows, &primary));
     let out = a
         .out
         .unwrap_or_else(|| PathBuf::from(format!("out/compare/{}", case.name)));
@@ -140,10 +143,10 @@ pub fn compare(a: CompareArgs) -> ExitCode {
                 eprintln!("warning: {w}");
             }
             for f in files {
-                println!("wrote {}", f.display());
+                crate::say!("wrote {}", f.display());
             }
         }
         Err(e) => return fail(e),
     }
-    finished(&stop)
+    stop.finished()
 }

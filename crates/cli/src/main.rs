@@ -64,8 +64,8 @@ fn main() -> ExitCode {
         Cmd::Schemes => {
             for (name, text) in presets::PRESETS {
                 match sph_scene::parse_scheme(name, text, &[]) {
-                    Ok((s, _)) => println!("{:<24} {}", s.name, s.description),
-                    Err(e) => println!("{name:<24} (invalid preset: {e})"),
+                    Ok((s, _)) => crate::say!("{:<24} {}", s.name, s.description),
+                    Err(e) => crate::say!("{name:<24} (invalid preset: {e})"),
                 }
             }
             ExitCode::SUCCESS
@@ -74,7 +74,7 @@ fn main() -> ExitCode {
             what: Export::Vtk { run, out },
         } => match sph_io::export_vtk(&run, &out) {
             Ok(n) => {
-                println!("wrote {n} snapshots to {}/particles.pvd", out.display());
+                crate::say!("wrote {n} snapshots to {}/particles.pvd", out.display());
                 ExitCode::SUCCESS
             }
             Err(e) => {

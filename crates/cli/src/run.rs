@@ -77,6 +77,9 @@ pub fn pool(n: Option<usize>) -> Result<rayon::ThreadPool, String> {
 
 /// `sph run`: exit 0 when ok, 3 when unstable, 130 when interrupted, 2 on bad input.
 pub fn run(a: RunArgs) -> ExitCode {
+    if let Err(e) = crate::common::check_threads("--threads", a.threads) {
+        return crate::common::fail(e);
+    }
     let (scene, scheme) = match load(&a.scene, &a.scheme, &a.set, a.t_end) {
         Ok(x) => x,
         Err(errs) => return crate::common::config_errors(errs),
@@ -100,7 +103,18 @@ pub fn run(a: RunArgs) -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let stop = crate::common::stop_on_ctrl_c();
+    let running = sph_io::RunningSummary::new(
+        &scene.name,
+        &scheme.name,
+        scene.dimension,
+        scene.t_end,
+        threads,
+    );
+    if let Err(e) = sph_io::write_json_atomic(&out.join("summary.json"), &running) {
+        eprintln!("error: writing summary.json: {e}");
+        return ExitCode::from(2);
+    }
+    let stop = crate::common::Stop::on_signals();
     if !a.quiet {
         let bar = ProgressBar::new(1000);
         bar.set_style(
@@ -122,27 +136,35 @@ pub fn run(a: RunArgs) -> ExitCode {
             }
         }));
     }
-    let result = pool.install(|| sph_solver::run_scene(&scene, &scheme, stop, &mut outputs));
+    let result =
+        pool.install(|| sph_solver::run_scene(&scene, &scheme, stop.flag.clone(), &mut outputs));
     let finish = outputs.finish();
     outputs.on_progress = None;
-    let report = match result {
+    let mut report = match result {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: {e}");
+            let failed = serde_json::json!({"scene": scene.name, "scheme": scheme.name,
+                "status": "error", "reason": e});
+            let _ = sph_io::write_json_atomic(&out.join("summary.json"), &failed);
             return ExitCode::from(2);
         }
     };
+    if report.outcome.status == Status::Interrupted {
+        if let (Some(sig), Some(r)) = (stop.signal_name(), report.outcome.reason.as_mut()) {
+            *r = r.replacen("interrupted", &format!("interrupted by {sig}"), 1);
+        }
+    }
     if let Err(e) = finish {
         eprintln!("error: finishing run.mcap: {e}");
     }
     let mut summary = sph_io::Summary::new(&scene.name, scene.dimension, &report, threads);
     summary.pressure_noise = sph_solver::metrics::pressure_noise(&scene, &outputs.history);
-    let json = serde_json::to_string_pretty(&summary).unwrap_or_default();
-    if let Err(e) = std::fs::write(out.join("summary.json"), json) {
+    if let Err(e) = sph_io::write_json_atomic(&out.join("summary.json"), &summary) {
         eprintln!("error: writing summary.json: {e}");
         return ExitCode::from(2);
     }
-    println!(
+    crate::say!(
         "{}: {} with {} — {} particles ({} fluid), {} steps to t = {:.4}, {:.1} s, {:.2} M particle-steps/s, status {:?}",
         out.display(),
         scene.name,
@@ -158,7 +180,7 @@ pub fn run(a: RunArgs) -> ExitCode {
     let lost = report.outcome.lost;
     if let Some(t) = lost.first_time {
         let open = lost.particles - lost.out_of_band;
-        println!(
+        crate::say!(
             "fluid particles taken out: {} (mass {:.4}; the first at t = {t:.4}): {open} through open sides \
              of the domain, {} as spray out of the density band",
             lost.particles, lost.mass, lost.out_of_band
@@ -170,6 +192,6 @@ pub fn run(a: RunArgs) -> ExitCode {
             eprintln!("unstable: {}", report.outcome.reason.unwrap_or_default());
             ExitCode::from(3)
         }
-        Status::Interrupted => ExitCode::from(130),
+        Status::Interrupted => stop.exit_code(),
     }
 }

@@ -1,6 +1,6 @@
 //! `sph stability`.
 
-use crate::common::{case_folder, cores, fail, finished, scheme_names, stop_on_ctrl_c};
+use crate::common::{case_folder, check_threads, cores, fail, scheme_names, Stop};
 use crate::run;
 use clap::Args;
 use sph_compare::stability::{grid, write, Sweep};
@@ -45,6 +45,9 @@ pub struct StabilityArgs {
 /// `sph stability`: exit 0 when the sweep completed (blow-ups are its results), 2
 /// on bad input, 130 when interrupted.
 pub fn stability(a: StabilityArgs) -> ExitCode {
+    if let Err(e) = check_threads("--jobs", a.jobs) {
+        return fail(e);
+    }
     let Some(folder) = case_folder(&a.case) else {
         return fail(format!("no case `{}`", a.case));
     };
@@ -109,26 +112,26 @@ pub fn stability(a: StabilityArgs) -> ExitCode {
     let cores = cores();
     let parallel = a.jobs.unwrap_or(cores).clamp(1, jobs.len());
     let threads = (cores / parallel).max(1);
-    let stop = stop_on_ctrl_c();
+    let stop = Stop::on_signals();
     eprintln!(
         "{}: {} runs at dx = {dx}, {parallel} at a time",
         case.name,
         jobs.len()
     );
-    let rows = run_all(&case, &jobs, parallel, threads, stop.clone(), !a.quiet);
+    let rows = run_all(&case, &jobs, parallel, threads, stop.flag.clone(), !a.quiet);
     let out = a
         .out
         .unwrap_or_else(|| PathBuf::from(format!("out/stability/{}", case.name)));
     match write(&out, &case.name, &points, &jobs, &rows) {
         Ok(files) => {
             if let Ok(md) = std::fs::read_to_string(out.join("report.md")) {
-                println!("{md}");
+                crate::say!("{md}");
             }
             for f in files {
-                println!("wrote {}", f.display());
+                crate::say!("wrote {}", f.display());
             }
         }
         Err(e) => return fail(e),
     }
-    finished(&stop)
+    stop.finished()
 }

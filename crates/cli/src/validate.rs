@@ -1,13 +1,12 @@
 //! `sph validate`.
 
-use crate::common::{case_folder, config_errors, cores, fail, stop_on_ctrl_c};
+use crate::common::{case_folder, check_threads, config_errors, cores, fail, Stop};
 use crate::run;
 use clap::Args;
 use sph_compare::validate::{judge, verdict_table, ValidateSpec, Verdict};
 use sph_compare::{run_all, Case, Job};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::sync::atomic::Ordering;
 
 /// Arguments of `sph validate`.
 #[derive(Args)]
@@ -50,6 +49,9 @@ fn all_cases() -> Vec<String> {
 /// `sph validate`: exit 0 when every check passes, 1 when one fails, 2 on bad
 /// input, 130 when interrupted.
 pub fn validate(a: ValidateArgs) -> ExitCode {
+    if let Err(e) = check_threads("--jobs", a.jobs) {
+        return fail(e);
+    }
     let names = if a.cases.is_empty() {
         all_cases()
     } else {
@@ -58,7 +60,7 @@ pub fn validate(a: ValidateArgs) -> ExitCode {
     if names.is_empty() {
         return fail("no case with a validate.ron under validation/");
     }
-    let stop = stop_on_ctrl_c();
+    let stop = Stop::on_signals();
     let cores = cores();
     let mut verdicts: Vec<Verdict> = Vec::new();
     for name in &names {
@@ -104,18 +106,18 @@ pub fn validate(a: ValidateArgs) -> ExitCode {
         let parallel = a.jobs.unwrap_or(cores).clamp(1, jobs.len());
         let threads = (cores / parallel).max(1);
         eprintln!("{name}: {} runs at dx = {}", jobs.len(), level.dx);
-        let rows = run_all(&case, &jobs, parallel, threads, stop.clone(), !a.quiet);
+        let rows = run_all(&case, &jobs, parallel, threads, stop.flag.clone(), !a.quiet);
         for c in &checks {
             if let Some(k) = keys.iter().position(|k| *k == c.run_key()) {
                 verdicts.push(judge(name, c, &rows[k]));
             }
         }
-        if stop.load(Ordering::Relaxed) {
+        if stop.stopped() {
             break;
         }
     }
     let table = verdict_table(&verdicts);
-    println!("{table}");
+    crate::say!("{table}");
     let out = a.out.unwrap_or_else(|| PathBuf::from("out/validate"));
     let written = std::fs::create_dir_all(&out)
         .and_then(|_| std::fs::write(out.join("report.md"), &table))
@@ -127,9 +129,9 @@ pub fn validate(a: ValidateArgs) -> ExitCode {
         eprintln!("error: writing {}: {e}", out.display());
     }
     let failed = verdicts.iter().filter(|v| !v.pass).count();
-    println!("{} checks, {failed} failed", verdicts.len());
-    if stop.load(Ordering::Relaxed) {
-        ExitCode::from(130)
+    crate::say!("{} checks, {failed} failed", verdicts.len());
+    if stop.stopped() {
+        stop.exit_code()
     } else if failed > 0 {
         ExitCode::from(1)
     } else {

@@ -123,7 +123,10 @@ fn a_case_defined_outside_the_crate_scores_a_run() {
     assert_eq!(r.outcome.status, Status::Ok);
     let s = case.score(&sc, &rec);
     let drift = s.metrics["centroid_drift"];
-    eprintln!("centroid drift {drift:.4} Δx, energy error {:?}", s.energy_error);
+    eprintln!(
+        "centroid drift {drift:.4} Δx, energy error {:?}",
+        s.energy_error
+    );
     // Measured 0.049 Δx (the column settles under its own weight at c0 = 22 m/s).
     assert!(drift < 0.25, "centroid drift {drift} Δx");
     assert!(drift > 0.0, "the figure comes from the run");

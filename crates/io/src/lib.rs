@@ -5,7 +5,8 @@
 //!   `/diagnostics`. Each message is flushed as it is written, so the file stays
 //!   readable when a run is interrupted or stops on an error.
 //! * `series.csv`: one row per output time.
-//! * `summary.json`: the resolved scheme and the run's figures.
+//! * `summary.json`: status `running` while the run goes on, then the resolved
+//!   scheme and the run's figures (replaced atomically).
 //! * VTK export of `run.mcap` for ParaView.
 
 mod mcap_out;
@@ -21,5 +22,5 @@ pub use read::{read_run, RunRecording, SnapshotData};
 pub use series::SeriesWriter;
 /// Figures computed from recorded series (re-exported from the solver).
 pub use sph_solver::metrics;
-pub use summary::{Summary, TimerShares};
+pub use summary::{write_json_atomic, RunningSummary, Summary, TimerShares};
 pub use vtk::export_vtk;

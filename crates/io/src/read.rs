@@ -44,6 +44,12 @@ pub struct RunRecording {
 /// Reads every message of `run.mcap`; a truncated tail is reported, not fatal.
 pub fn read_run(path: &Path) -> Result<RunRecording, String> {
     let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    if !bytes.starts_with(mcap::MAGIC) {
+        return Err(format!(
+            "{}: not an MCAP file (it does not start with the MCAP magic bytes); expected the run.mcap of a run",
+            path.display()
+        ));
+    }
     let opts = mcap::read::Options::IgnoreEndMagic.into();
     let stream = mcap::MessageStream::new_with_options(&bytes, opts)
         .map_err(|e| format!("{}: not an MCAP file: {e}", path.display()))?;

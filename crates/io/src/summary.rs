@@ -1,7 +1,12 @@
-//! `summary.json`.
+//! `summary.json`: written with status `running` when a run starts and replaced
+//! atomically (written beside, then renamed over it) when it ends, so that a
+//! reader sees either the start or the end, never a half-written file, and a run
+//! killed outright leaves `running`, never the previous run's result.
 
 use serde::Serialize;
 use sph_solver::{ResolvedScheme, RunReport, Status};
+use std::io::Write;
+use std::path::Path;
 
 /// Share of the time loop spent in each phase.
 #[derive(Serialize, Debug, Clone)]
@@ -120,5 +125,72 @@ impl Summary {
             threads,
             pressure_noise: Default::default(),
         }
+    }
+}
+
+/// What `summary.json` says while a run goes on.
+#[derive(Serialize, Debug, Clone)]
+pub struct RunningSummary {
+    /// Scene name.
+    pub scene: String,
+    /// Scheme name.
+    pub scheme: String,
+    /// 2 or 3.
+    pub dimension: usize,
+    /// `running`.
+    pub status: &'static str,
+    /// The end time asked for.
+    pub t_end: f64,
+    /// Rayon threads.
+    pub threads: usize,
+}
+
+impl RunningSummary {
+    /// The summary of a run that has started.
+    pub fn new(scene: &str, scheme: &str, dimension: usize, t_end: f64, threads: usize) -> Self {
+        RunningSummary {
+            scene: scene.to_string(),
+            scheme: scheme.to_string(),
+            dimension,
+            status: "running",
+            t_end,
+            threads,
+        }
+    }
+}
+
+/// Writes `value` as pretty JSON to `path` atomically: to `path.tmp` first, synced,
+/// then renamed over `path`.
+pub fn write_json_atomic(path: &Path, value: &impl Serialize) -> std::io::Result<()> {
+    let json = serde_json::to_vec_pretty(value).map_err(std::io::Error::other)?;
+    let mut tmp = path.as_os_str().to_owned();
+    tmp.push(".tmp");
+    let tmp = std::path::PathBuf::from(tmp);
+    {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(&json)?;
+        f.sync_all()?;
+    }
+    std::fs::rename(&tmp, path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_atomic_write_replaces_the_file_and_leaves_no_temporary() {
+        let dir = std::env::temp_dir().join(format!("sph-summary-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("summary.json");
+        std::fs::write(&path, "{\"status\": \"ok\"}").unwrap();
+        let r = RunningSummary::new("dambreak", "molteni", 2, 2.0, 1);
+        write_json_atomic(&path, &r).unwrap();
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        assert_eq!(v["status"], "running");
+        assert_eq!(v["scheme"], "molteni");
+        assert!(!dir.join("summary.json.tmp").exists());
+        std::fs::remove_dir_all(&dir).ok();
     }
 }

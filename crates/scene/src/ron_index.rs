@@ -256,6 +256,23 @@ pub fn line_col(s: &str, offset: usize) -> (usize, usize) {
 
 /// Replaces (or inserts) the value at `path` with the RON text `value`.
 pub fn set(text: &str, path: &str, value: &str) -> Result<String, String> {
+    if value.trim().is_empty() {
+        return Err(
+            "the value is empty: expected a RON value such as `0.02`, `true`, `\"name\"` or `WendlandC2`"
+                .into(),
+        );
+    }
+    let out = splice(text, path, value)?;
+    if index(&out).is_none() {
+        return Err(format!(
+            "`{value}` is not one RON value (give each setting its own `--set KEY=VALUE`)"
+        ));
+    }
+    Ok(out)
+}
+
+/// [`set`] without the check of the value.
+fn splice(text: &str, path: &str, value: &str) -> Result<String, String> {
     let root = index(text).ok_or_else(|| "the document does not parse".to_string())?;
     let segs = segments(path).ok_or_else(|| format!("`{path}` is not a dotted path"))?;
     if let Some(n) = root.find(path) {
@@ -321,6 +338,14 @@ mod tests {
         let n = r.find("blocks[0].max[1]").unwrap();
         assert_eq!(&DOC[n.start..n.end], "2");
         assert!(r.find("blocks[3]").is_none());
+    }
+
+    #[test]
+    fn an_empty_or_joined_value_is_refused() {
+        assert!(set(DOC, "dx", "").unwrap_err().contains("empty"));
+        let e = set(DOC, "dx", "0.04,t_end=1").unwrap_err();
+        assert!(e.contains("`0.04,t_end=1` is not one RON value"), "{e}");
+        assert!(set(DOC, "dx", "0.04").is_ok());
     }
 
     #[test]

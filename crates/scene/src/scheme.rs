@@ -289,6 +289,28 @@ pub struct TimeStepSpec {
     pub scale: f64,
 }
 
+impl TimeStepSpec {
+    /// The coefficients set above their documented bounds — K_c above the
+    /// integrator's default `courant`, K_a, K_ν, K_α above the seed's values, `scale`
+    /// above 1 — each as `name = value (bound b)`.
+    pub fn past_bounds(&self, courant: f64) -> Vec<String> {
+        let mut out = Vec::new();
+        let mut check = |name: &str, v: f64, bound: f64| {
+            if v > bound {
+                out.push(format!("{name} = {v} (bound {bound})"));
+            }
+        };
+        if let Some(c) = self.courant {
+            check("time_step.courant", c, courant);
+        }
+        check("time_step.k_a", self.k_a, default_k_a());
+        check("time_step.k_nu", self.k_nu, default_k_nu());
+        check("time_step.k_alpha", self.k_alpha, default_k_alpha());
+        check("time_step.scale", self.scale, default_scale());
+        out
+    }
+}
+
 impl Default for TimeStepSpec {
     fn default() -> Self {
         TimeStepSpec {

@@ -211,13 +211,26 @@ pub fn run_scene(
     stop: Arc<AtomicBool>,
     obs: &mut dyn SceneObserver,
 ) -> Result<RunReport, String> {
-    dispatch!(
+    let mut report = dispatch!(
         scene,
         scheme,
         run_with,
         (scene, scheme, stop, obs),
         dyn SceneObserver
-    )
+    )?;
+    // An instability with a time-step coefficient past its documented bound
+    // names the coefficient as the likely cause.
+    let past = scheme
+        .time_step
+        .past_bounds(scheme.integrator.default_courant());
+    if report.outcome.status == Status::Unstable && !past.is_empty() {
+        let reason = report.outcome.reason.get_or_insert_with(String::new);
+        reason.push_str(&format!(
+            "; the time step is set past its documented bound ({}): the likely cause",
+            past.join(", ")
+        ));
+    }
+    Ok(report)
 }
 
 /// Builds the preset simulation of a scene for a fixed dimension and kernel.
