@@ -32,6 +32,12 @@ enum Cmd {
         #[command(subcommand)]
         what: Export,
     },
+    /// Rebuild the summary section of the run.mcap of a run killed outright, so
+    /// that every reader opens it (DIR: the run's output folder, or the file).
+    Recover {
+        /// The run's output folder (or its run.mcap).
+        dir: PathBuf,
+    },
     /// Measure particle-steps per second (no output files).
     Bench(bench::BenchArgs),
     /// Run a validation case for several schemes and resolutions; writes
@@ -82,6 +88,33 @@ fn main() -> ExitCode {
                 ExitCode::from(2)
             }
         },
+        Cmd::Recover { dir } => {
+            let file = if dir.is_dir() {
+                dir.join("run.mcap")
+            } else {
+                dir
+            };
+            match sph_io::recover(&file) {
+                Ok(r) if r.was_complete => {
+                    say!("{}: complete already ({} messages, {} snapshots to t = {:.4} s); nothing to do", file.display(), r.messages, r.snapshots, r.t_last);
+                    ExitCode::SUCCESS
+                }
+                Ok(r) => {
+                    say!(
+                        "{}: rebuilt with its summary: {} messages, {} snapshots to t = {:.4} s",
+                        file.display(),
+                        r.messages,
+                        r.snapshots,
+                        r.t_last
+                    );
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(2)
+                }
+            }
+        }
         Cmd::Bench(a) => bench::bench(a),
         Cmd::Compare(a) => compare::compare(a),
         Cmd::Validate(a) => validate::validate(a),

@@ -24,22 +24,28 @@ fn summary(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&text).expect("valid JSON")
 }
 
-/// A long dam break into `out`, returned once it has written a few output rows.
-fn long_run(out: &Path) -> Child {
+/// A long dam break into `out`, returned once it has written a few output rows
+/// and then run on for `more` (the MCAP closes a chunk at least once a second).
+fn long_run(out: &Path, more: Duration) -> Child {
     let child = sph()
         .args(["run", "validation/dambreak/scene.ron", "--t-end", "100"])
         .args(["--set", "dx=0.04", "--quiet", "--out"])
         .arg(out)
         .spawn()
         .unwrap();
+    // The run writes series.csv and then summary.json (`running`): wait for
+    // both, so that an earlier run's files in `out` do not count.
     let start = Instant::now();
     while start.elapsed() < Duration::from_secs(120) {
+        let running = std::fs::read_to_string(out.join("summary.json"))
+            .is_ok_and(|s| s.contains("\"running\""));
         let rows = std::fs::read_to_string(out.join("series.csv")).map_or(0, |s| s.lines().count());
-        if rows > 3 {
+        if running && rows > 3 {
             break;
         }
         std::thread::sleep(Duration::from_millis(100));
     }
+    std::thread::sleep(more);
     child
 }
 
@@ -55,7 +61,7 @@ fn kill(child: &Child, signal: &str) {
 fn sigterm_and_sighup_stop_a_run_as_cleanly_as_ctrl_c() {
     for (signal, code, name) in [("TERM", 143, "SIGTERM"), ("HUP", 129, "SIGHUP")] {
         let out = tmp(signal);
-        let mut child = long_run(&out);
+        let mut child = long_run(&out, Duration::ZERO);
         assert_eq!(summary(&out)["status"], "running");
         kill(&child, signal);
         assert_eq!(child.wait().unwrap().code(), Some(code), "{signal}");
@@ -88,12 +94,102 @@ fn a_hard_kill_leaves_running_not_the_previous_result() {
         .unwrap();
     assert!(st.success());
     assert_eq!(summary(&out)["status"], "ok");
-    let mut child = long_run(&out);
+    let mut child = long_run(&out, Duration::from_millis(2500));
     kill(&child, "KILL");
     child.wait().unwrap();
     let s = summary(&out);
     assert_eq!(s["status"], "running", "{s}");
     assert!(!out.join("summary.json.tmp").exists());
+    // Every closed chunk reads back with the mcap crate's streaming reader; the
+    // summary section is missing until `sph recover` rebuilds it.
+    let file = out.join("run.mcap");
+    let (kept, cut) = stream(&file);
+    assert!(cut, "a killed run's file has no summary section");
+    assert!(kept > 3, "{kept} messages");
+    let rec = sph_io::read_run(&file).unwrap();
+    assert!(!rec.snapshots.is_empty());
+    let o = sph().arg("recover").arg(&out).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains(&format!("rebuilt with its summary: {kept} messages")),
+        "{text}"
+    );
+    let bytes = std::fs::read(&file).unwrap();
+    assert!(mcap::Summary::read(&bytes).unwrap().is_some());
+    assert_eq!(stream(&file), (kept, false));
+    std::fs::remove_dir_all(&out).ok();
+}
+
+/// Messages read by the mcap crate's reader with its default options (the end
+/// magic required), and whether it stopped on an error (a file cut short).
+fn stream(file: &Path) -> (usize, bool) {
+    let bytes = std::fs::read(file).unwrap();
+    let mut n = 0;
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        match m {
+            Ok(_) => n += 1,
+            Err(_) => return (n, true),
+        }
+    }
+    (n, false)
+}
+
+/// The Python `mcap` package (installed here into a virtual environment) streams
+/// every closed chunk of a killed run, and reads the recovered file with its
+/// default, seeking reader.
+#[test]
+fn the_python_mcap_reader_reads_a_killed_run() {
+    let venv = std::env::temp_dir().join("sph-test-python-mcap");
+    let python = venv.join("bin/python");
+    if !python.is_file() {
+        let st = Command::new("python3")
+            .arg("-m")
+            .arg("venv")
+            .arg(&venv)
+            .status();
+        assert!(st.is_ok_and(|s| s.success()), "python3 -m venv");
+        let st = Command::new(venv.join("bin/pip"))
+            .args(["install", "--quiet", "mcap==1.*"])
+            .status()
+            .unwrap();
+        assert!(st.success(), "pip install mcap");
+    }
+    let out = tmp("python");
+    let mut child = long_run(&out, Duration::from_millis(2500));
+    kill(&child, "KILL");
+    child.wait().unwrap();
+    let file = out.join("run.mcap");
+    let (kept, _) = stream(&file);
+    assert!(kept > 3, "{kept} messages");
+    let script = r#"
+import sys
+from mcap.reader import make_reader, NonSeekingReader
+with open(sys.argv[2], "rb") as f:
+    if sys.argv[1] == "stream":
+        r = NonSeekingReader(f)
+        n = 0
+        try:
+            for _ in r.iter_messages(log_time_order=False):
+                n += 1
+        except Exception:
+            pass
+    else:
+        n = sum(1 for _ in make_reader(f).iter_messages())
+print(n)
+"#;
+    let count = |mode: &str| -> usize {
+        let o = Command::new(&python)
+            .args(["-c", script, mode])
+            .arg(&file)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stdout).trim().parse().unwrap()
+    };
+    assert_eq!(count("stream"), kept);
+    assert!(sph().arg("recover").arg(&out).status().unwrap().success());
+    assert_eq!(count("seek"), kept);
     std::fs::remove_dir_all(&out).ok();
 }
 

@@ -2,8 +2,10 @@
 //!
 //! * `run.mcap`: particle snapshots as `foxglove.PointCloud` (JSON schema
 //!   encoding) on `/particles`, and global diagnostics as JSON on
-//!   `/diagnostics`. Each message is flushed as it is written, so the file stays
-//!   readable when a run is interrupted or stops on an error.
+//!   `/diagnostics`, zstd-compressed chunks closed at every snapshot and at least
+//!   once a second: a run stopped by a signal or an error finishes the file, and
+//!   one killed outright leaves every closed chunk readable, its summary section
+//!   rebuilt by [`recover`] (`sph recover DIR`).
 //! * `series.csv`: one row per output time.
 //! * `summary.json`: status `running` while the run goes on, then the resolved
 //!   scheme and the run's figures (replaced atomically).
@@ -12,6 +14,7 @@
 mod mcap_out;
 mod point_cloud;
 mod read;
+mod recover;
 mod series;
 mod summary;
 mod vtk;
@@ -19,6 +22,7 @@ mod vtk;
 pub use mcap_out::RunOutputs;
 pub use point_cloud::{PointCloud, POINT_FIELDS};
 pub use read::{read_run, RunRecording, SnapshotData};
+pub use recover::{recover, Recovered};
 pub use series::SeriesWriter;
 /// Figures computed from recorded series (re-exported from the solver).
 pub use sph_solver::metrics;

@@ -8,6 +8,7 @@ use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::{self, BufWriter};
 use std::path::Path;
+use std::time::{Duration, Instant};
 
 fn to_io(e: mcap::McapError) -> io::Error {
     io::Error::other(e.to_string())
@@ -26,7 +27,11 @@ pub struct RunOutputs {
     pub on_progress: Option<Box<dyn FnMut(f64, usize) + Send>>,
     /// Every diagnostics row written: time and probe values (for the run's metrics).
     pub history: Vec<(f64, Vec<f64>)>,
+    flushed: Instant,
 }
+
+/// The longest wall time between two closed chunks.
+const FLUSH_EVERY: Duration = Duration::from_secs(1);
 
 impl RunOutputs {
     /// Creates `dir/run.mcap` and `dir/series.csv` with the given probe columns.
@@ -34,7 +39,10 @@ impl RunOutputs {
         std::fs::create_dir_all(dir)?;
         let file = BufWriter::new(File::create(dir.join("run.mcap"))?);
         let mut w = mcap::WriteOptions::new()
-            .compression(None)
+            .compression(Some(mcap::Compression::Zstd))
+            // A chunk closes at 1 MiB of messages, at every snapshot and after a
+            // second of wall time (`write`).
+            .chunk_size(Some(1 << 20))
             .profile("")
             .create(file)
             .map_err(to_io)?;
@@ -71,6 +79,7 @@ impl RunOutputs {
             snapshots: 0,
             on_progress: None,
             history: Vec::new(),
+            flushed: Instant::now(),
         })
     }
 
@@ -91,8 +100,12 @@ impl RunOutputs {
         )
         .map_err(to_io)?;
         self.seq += 1;
-        // Close the chunk so that the file is readable up to here.
-        w.flush().map_err(to_io)
+        // Close the chunk so that the file is readable up to here after a kill.
+        if channel == self.particles || self.flushed.elapsed() >= FLUSH_EVERY {
+            w.flush().map_err(to_io)?;
+            self.flushed = Instant::now();
+        }
+        Ok(())
     }
 
     /// Writes the MCAP summary and closes the files.
