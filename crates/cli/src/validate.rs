@@ -120,10 +120,10 @@ pub fn validate(a: ValidateArgs) -> ExitCode {
     crate::say!("{table}");
     let out = a.out.unwrap_or_else(|| PathBuf::from("out/validate"));
     let written = std::fs::create_dir_all(&out)
-        .and_then(|_| std::fs::write(out.join("report.md"), &table))
+        .and_then(|_| sph_io::write_atomic(&out.join("report.md"), table.as_bytes()))
         .and_then(|_| {
             let json = serde_json::to_string_pretty(&verdicts).unwrap_or_default();
-            std::fs::write(out.join("verdicts.json"), json)
+            sph_io::write_atomic(&out.join("verdicts.json"), json.as_bytes())
         });
     if let Err(e) = written {
         eprintln!("error: writing {}: {e}", out.display());

@@ -330,7 +330,7 @@ pub fn write(
         let _ = writeln!(md, "![{title}]({name})\n");
     }
     let path = out.join("report.md");
-    std::fs::write(&path, md).map_err(|e| format!("{}: {e}", path.display()))?;
+    sph_io::write_atomic(&path, md.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))?;
     files.push(path);
     let m = Metrics {
         case: &case.name,
@@ -348,7 +348,7 @@ pub fn write(
     };
     let path = out.join("metrics.json");
     let json = serde_json::to_string_pretty(&m).map_err(|e| e.to_string())?;
-    std::fs::write(&path, json).map_err(|e| format!("{}: {e}", path.display()))?;
+    sph_io::write_atomic(&path, json.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))?;
     files.push(path);
     Ok((files, warnings))
 }

@@ -287,11 +287,11 @@ pub fn write(
     stability_map(&png, &format!("{case}: fraction of t_end reached"), &panels)?;
     files.push(png);
     let path = out.join("report.md");
-    std::fs::write(&path, md).map_err(|e| format!("{}: {e}", path.display()))?;
+    sph_io::write_atomic(&path, md.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))?;
     files.push(path);
     let path = out.join("stability.json");
     let json = serde_json::to_string_pretty(&results).map_err(|e| e.to_string())?;
-    std::fs::write(&path, json).map_err(|e| format!("{}: {e}", path.display()))?;
+    sph_io::write_atomic(&path, json.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))?;
     files.push(path);
     Ok(files)
 }

@@ -26,5 +26,5 @@ pub use recover::{recover, Recovered};
 pub use series::SeriesWriter;
 /// Figures computed from recorded series (re-exported from the solver).
 pub use sph_solver::metrics;
-pub use summary::{write_json_atomic, RunningSummary, Summary, TimerShares};
+pub use summary::{write_atomic, write_json_atomic, RunningSummary, Summary, TimerShares};
 pub use vtk::export_vtk;

@@ -159,19 +159,24 @@ impl RunningSummary {
     }
 }
 
-/// Writes `value` as pretty JSON to `path` atomically: to `path.tmp` first, synced,
-/// then renamed over `path`.
-pub fn write_json_atomic(path: &Path, value: &impl Serialize) -> std::io::Result<()> {
-    let json = serde_json::to_vec_pretty(value).map_err(std::io::Error::other)?;
+/// Writes `bytes` to `path` atomically: to `path.tmp` first, synced, then renamed
+/// over `path`, so that a reader sees the old file or the new one, never a part.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let mut tmp = path.as_os_str().to_owned();
     tmp.push(".tmp");
     let tmp = std::path::PathBuf::from(tmp);
     {
         let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(&json)?;
+        f.write_all(bytes)?;
         f.sync_all()?;
     }
     std::fs::rename(&tmp, path)
+}
+
+/// [`write_atomic`] of `value` as pretty JSON.
+pub fn write_json_atomic(path: &Path, value: &impl Serialize) -> std::io::Result<()> {
+    let json = serde_json::to_vec_pretty(value).map_err(std::io::Error::other)?;
+    write_atomic(path, &json)
 }
 
 #[cfg(test)]

@@ -15,6 +15,7 @@ mod flow_bound;
 mod fused;
 pub mod lost;
 pub mod metrics;
+pub mod overlap;
 pub mod probes;
 pub mod recorder;
 pub mod run;

@@ -12,6 +12,9 @@ pub struct ParticleSet<D: Dim> {
     pub state: State<D>,
     /// Fluid or wall.
     pub kind: Vec<Kind>,
+    /// The index of the scene's block (fluid) or wall (wall particles) each
+    /// particle comes from.
+    pub origin: Vec<usize>,
 }
 
 impl<D: Dim> ParticleSet<D> {
@@ -162,9 +165,13 @@ fn pressure_at<D: Dim>(
 pub fn particles<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> ParticleSet<D> {
     let mut set = ParticleSet::<D>::default();
     fluid_blocks(scene, &mut set);
-    let layers = sph_scene::wall_layers(scene, scheme) as f64 * scene.dx;
-    walls(scene, layers, &mut set);
+    walls(scene, layers(scene, scheme), &mut set);
     set
+}
+
+/// Thickness of the wall layers.
+pub fn layers(scene: &Scene, scheme: &SchemeSpec) -> f64 {
+    sph_scene::wall_layers(scene, scheme) as f64 * scene.dx
 }
 
 /// Whether `x` lies in the box [lo, hi].
@@ -187,7 +194,7 @@ fn fluid_blocks<D: Dim>(scene: &Scene, set: &mut ParticleSet<D>) {
             _ => false,
         })
     };
-    for b in &scene.blocks {
+    for (bi, b) in scene.blocks.iter().enumerate() {
         let mut add = |x: D::V, vel: &Velocity, pres: &InitialPressure, top: D::V, shape| {
             if in_obstacle(x) {
                 return;
@@ -248,6 +255,7 @@ fn fluid_blocks<D: Dim>(scene: &Scene, set: &mut ParticleSet<D>) {
                 });
             }
         }
+        set.origin.resize(set.len(), bi);
     }
 }
 
@@ -263,7 +271,7 @@ fn walls<D: Dim>(scene: &Scene, layers: f64, set: &mut ParticleSet<D>) {
     let add_wall = |set: &mut ParticleSet<D>, x: D::V, u: D::V| {
         set.push(Kind::Wall, x, u, rho0, eos.pressure(rho0), rho0 * vol)
     };
-    for w in &scene.walls {
+    for (wi, w) in scene.walls.iter().enumerate() {
         match w {
             Wall::Tank { min, max, open_top } => {
                 let lo: Vec<f64> = min.iter().map(|v| v - layers).collect();
@@ -304,5 +312,6 @@ fn walls<D: Dim>(scene: &Scene, layers: f64, set: &mut ParticleSet<D>) {
                 }
             }
         }
+        set.origin.resize(set.len(), wi);
     }
 }

@@ -11,6 +11,7 @@ mod diffusion;
 mod hydrostatic;
 mod les_bound;
 mod lost;
+mod overlap;
 mod riemann;
 mod scatter;
 mod scheme;
