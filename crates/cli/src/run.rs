@@ -30,9 +30,23 @@ pub struct RunArgs {
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Log time of the run.mcap messages: `zero` (the simulated time, from 0) or
+    /// `wall-clock` (the simulated time after the run's wall-clock start, so that
+    /// Foxglove shows the run's date instead of 1970).
+    #[arg(long, value_enum, default_value = "zero")]
+    pub mcap_time_origin: TimeOrigin,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+}
+
+/// Where simulated time 0 lies on run.mcap's time axis.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum TimeOrigin {
+    /// At log time 0.
+    Zero,
+    /// At the run's wall-clock start.
+    WallClock,
 }
 
 /// Reads, overrides and validates a scene and scheme; every error is printed.
@@ -103,6 +117,15 @@ pub fn run(a: RunArgs) -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    if a.mcap_time_origin == TimeOrigin::WallClock {
+        let now = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_nanos() as u64);
+        if let Err(e) = outputs.anchor_at(now) {
+            eprintln!("error: writing run.mcap: {e}");
+            return ExitCode::from(2);
+        }
+    }
     let running = sph_io::RunningSummary::new(
         &scene.name,
         &scheme.name,

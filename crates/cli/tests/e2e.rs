@@ -418,3 +418,48 @@ fn the_time_step_scale_goes_past_every_bound() {
         "{scaled} vs 2 × {base}"
     );
 }
+
+/// `--mcap-time-origin wall-clock` puts the run's start on the MCAP time axis (so
+/// Foxglove shows its date); the reader subtracts it and gets the same simulated
+/// times as with the default origin at 0.
+#[test]
+fn the_mcap_time_origin_can_be_the_wall_clock() {
+    let start = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .unwrap()
+        .as_nanos() as u64;
+    let mut times = Vec::new();
+    for origin in ["zero", "wall-clock"] {
+        let out = tmp(&format!("origin-{origin}"));
+        let st = sph()
+            .args(["run", "validation/dambreak/scene.ron", "--t-end", "0.1"])
+            .args(["--set", "dx=0.05", "--set", "snapshot_interval=0.05"])
+            .args(["--mcap-time-origin", origin, "--quiet", "--out"])
+            .arg(&out)
+            .status()
+            .unwrap();
+        assert!(st.success());
+        let file = out.join("run.mcap");
+        let bytes = std::fs::read(&file).unwrap();
+        let first = mcap::MessageStream::new(&bytes)
+            .unwrap()
+            .map(|m| m.unwrap())
+            .find(|m| m.channel.topic == "/particles")
+            .unwrap();
+        if origin == "zero" {
+            assert_eq!(first.log_time, 0);
+        } else {
+            assert!(first.log_time >= start, "{} < {start}", first.log_time);
+            // The point cloud's own stamp carries the same date.
+            let pc: serde_json::Value = serde_json::from_slice(&first.data).unwrap();
+            let sec = pc["timestamp"]["sec"].as_u64().unwrap();
+            assert_eq!(sec, first.log_time / 1_000_000_000);
+        }
+        let rec = sph_io::read_run(&file).unwrap();
+        times.push(rec.snapshots.iter().map(|s| s.t).collect::<Vec<_>>());
+        std::fs::remove_dir_all(&out).ok();
+    }
+    assert_eq!(times[0], times[1]);
+    assert_eq!(times[0].first(), Some(&0.0));
+    assert!(times[0].len() >= 3);
+}

@@ -28,7 +28,12 @@ pub struct RunOutputs {
     /// Every diagnostics row written: time and probe values (for the run's metrics).
     pub history: Vec<(f64, Vec<f64>)>,
     flushed: Instant,
+    /// Log time of simulated time 0, ns ([`RunOutputs::anchor_at`]).
+    origin_ns: u64,
 }
+
+/// Name of the MCAP metadata record that holds the time origin.
+pub const TIME_METADATA: &str = "sph.time";
 
 /// The longest wall time between two closed chunks.
 const FLUSH_EVERY: Duration = Duration::from_secs(1);
@@ -80,7 +85,34 @@ impl RunOutputs {
             on_progress: None,
             history: Vec::new(),
             flushed: Instant::now(),
+            origin_ns: 0,
         })
+    }
+
+    /// Puts simulated time 0 at the log time `origin_ns` (nanoseconds since the
+    /// UNIX epoch: the run's wall-clock start, so that Foxglove shows the run's
+    /// date rather than 1970), recorded in the metadata record `sph.time`
+    /// (`origin_ns`) that [`crate::read_run`] subtracts. Call before the first
+    /// message; without it the log time is the simulated time.
+    pub fn anchor_at(&mut self, origin_ns: u64) -> io::Result<()> {
+        let w = self
+            .mcap
+            .as_mut()
+            .ok_or_else(|| io::Error::other("run.mcap already finished"))?;
+        let metadata = BTreeMap::from([
+            ("origin_ns".to_string(), origin_ns.to_string()),
+            (
+                "meaning".to_string(),
+                "log_time = origin_ns + simulated time in ns".to_string(),
+            ),
+        ]);
+        w.write_metadata(&mcap::records::Metadata {
+            name: TIME_METADATA.into(),
+            metadata,
+        })
+        .map_err(to_io)?;
+        self.origin_ns = origin_ns;
+        Ok(())
     }
 
     fn write(&mut self, channel: u16, t: f64, data: &[u8]) -> io::Result<()> {
@@ -88,7 +120,7 @@ impl RunOutputs {
             .mcap
             .as_mut()
             .ok_or_else(|| io::Error::other("run.mcap already finished"))?;
-        let ns = (t.max(0.0) * 1e9).round() as u64;
+        let ns = self.origin_ns + (t.max(0.0) * 1e9).round() as u64;
         w.write_to_known_channel(
             &mcap::records::MessageHeader {
                 channel_id: channel,
@@ -140,7 +172,9 @@ impl<D: Dim> Observer<D> for RunOutputs {
     }
 
     fn snapshot(&mut self, t: f64, s: &Snapshot<'_, D>) -> io::Result<()> {
-        let pc = PointCloud::from_snapshot(t, s);
+        let mut pc = PointCloud::from_snapshot(t, s);
+        pc.timestamp =
+            crate::point_cloud::stamp_ns(self.origin_ns + (t.max(0.0) * 1e9).round() as u64);
         let bytes = serde_json::to_vec(&pc).map_err(io::Error::other)?;
         let ch = self.particles;
         self.snapshots += 1;

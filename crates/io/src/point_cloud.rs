@@ -81,7 +81,11 @@ pub struct PointCloud {
 
 /// Splits a simulated time into a stamp.
 pub fn stamp(t: f64) -> Stamp {
-    let ns = (t.max(0.0) * 1e9).round() as u64;
+    stamp_ns((t.max(0.0) * 1e9).round() as u64)
+}
+
+/// Splits a time in nanoseconds into a stamp.
+pub fn stamp_ns(ns: u64) -> Stamp {
     Stamp {
         sec: (ns / 1_000_000_000) as u32,
         nsec: (ns % 1_000_000_000) as u32,

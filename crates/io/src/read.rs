@@ -50,6 +50,7 @@ pub fn read_run(path: &Path) -> Result<RunRecording, String> {
             path.display()
         ));
     }
+    let origin = time_origin(&bytes);
     let opts = mcap::read::Options::IgnoreEndMagic.into();
     let stream = mcap::MessageStream::new_with_options(&bytes, opts)
         .map_err(|e| format!("{}: not an MCAP file: {e}", path.display()))?;
@@ -62,7 +63,7 @@ pub fn read_run(path: &Path) -> Result<RunRecording, String> {
                 break;
             }
         };
-        let t = m.log_time as f64 * 1e-9;
+        let t = m.log_time.saturating_sub(origin) as f64 * 1e-9;
         match m.channel.topic.as_str() {
             "/particles" => {
                 let pc: PointCloud = serde_json::from_slice(&m.data)
@@ -82,4 +83,32 @@ pub fn read_run(path: &Path) -> Result<RunRecording, String> {
         }
     }
     Ok(rec)
+}
+
+/// The metadata records of a run file (the top-level records before a cut, for a
+/// file cut short).
+pub fn metadata(bytes: &[u8]) -> Vec<mcap::records::Metadata> {
+    let opts = mcap::read::Options::IgnoreEndMagic.into();
+    let Ok(reader) = mcap::read::LinearReader::new_with_options(bytes, opts) else {
+        return Vec::new();
+    };
+    let mut out = Vec::new();
+    for r in reader {
+        match r {
+            Ok(mcap::records::Record::Metadata(m)) => out.push(m),
+            Ok(_) => {}
+            Err(_) => break,
+        }
+    }
+    out
+}
+
+/// Log time of simulated time 0 (the `sph.time` metadata; 0 without it).
+pub fn time_origin(bytes: &[u8]) -> u64 {
+    metadata(bytes)
+        .iter()
+        .find(|m| m.name == crate::mcap_out::TIME_METADATA)
+        .and_then(|m| m.metadata.get("origin_ns"))
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0)
 }

@@ -50,7 +50,9 @@ pub fn recover(path: &Path) -> Result<Recovered, String> {
             .iter()
             .filter(|m| m.channel.topic == "/particles")
             .count(),
-        t_last: kept.last().map_or(0.0, |m| m.log_time as f64 * 1e-9),
+        t_last: kept.last().map_or(0.0, |m| {
+            m.log_time.saturating_sub(crate::read::time_origin(&bytes)) as f64 * 1e-9
+        }),
     };
     if complete {
         return Ok(found);
@@ -64,6 +66,9 @@ pub fn recover(path: &Path) -> Result<Recovered, String> {
         .profile("")
         .create(file)
         .map_err(|e| err(&e))?;
+    for m in crate::read::metadata(&bytes) {
+        w.write_metadata(&m).map_err(|e| err(&e))?;
+    }
     // Source channel id -> new channel id.
     let mut channels: BTreeMap<u16, u16> = BTreeMap::new();
     for m in &kept {
