@@ -64,6 +64,14 @@ fn status(r: &RunRow) -> String {
     }
 }
 
+/// What the two share columns of the table mean.
+const SHARES: &str = "*Cost split*: the shares of the time loop spent building the neighbour \
+lists and in the pair pass. *Term cost*: each optional term's knock-out share, 1 − the median \
+over timing rounds of t_without / t_whole, the part of a step the term (with the pre-passes \
+only it needs) costs. Shares within a few per cent are within the timing noise of the \
+machine; a negative share means the step without the term timed slower, that is, the term \
+costs less than the noise (removing a term cannot make a step slower).\n\n";
+
 /// The Markdown table of every row.
 pub fn table(rows: &[RunRow], primary: &str) -> String {
     let metrics = metric_names(rows, primary);
@@ -296,11 +304,19 @@ pub fn write(
         })
         .collect();
     let file = out.join("accuracy_vs_cost.png");
-    let title = format!(
-        "{}: accuracy vs cost (circles dx = {}, triangles finer)",
-        case.name,
-        dxs.first().copied().unwrap_or(0.0)
-    );
+    let title = if dxs.len() > 1 {
+        format!(
+            "{}: accuracy vs cost (circles dx = {}, triangles finer)",
+            case.name,
+            dxs.first().copied().unwrap_or(0.0)
+        )
+    } else {
+        format!(
+            "{}: accuracy vs cost (dx = {})",
+            case.name,
+            dxs.first().copied().unwrap_or(0.0)
+        )
+    };
     match accuracy_vs_cost(&file, &title, label, &pts) {
         Ok(()) => {
             pngs.push(("accuracy versus cost".into(), file.clone()));
@@ -322,6 +338,7 @@ pub fn write(
     );
     md.push_str(&table(rows, primary));
     md.push('\n');
+    md.push_str(SHARES);
     for (title, f) in &pngs {
         let name = f
             .file_name()
