@@ -1,20 +1,9 @@
 //! End-to-end runs of `sph compare`: the report, metrics.json and plots of a small
 //! dam-break comparison, a run that blows up as a row of the table, bad input.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
-
-fn sph() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_sph"));
-    c.current_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."));
-    c
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("sph-compare-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
+mod common;
+use common::{sph, tmp};
+use std::path::Path;
 
 fn metrics(dir: &Path) -> serde_json::Value {
     let text = std::fs::read_to_string(dir.join("metrics.json")).expect("metrics.json");

@@ -1,29 +1,9 @@
 //! End-to-end runs of the `sph` binary: summary.json, run.mcap read back,
 //! instability and interruption leave readable output, bad input is reported.
 
-use std::path::{Path, PathBuf};
+mod common;
+use common::{sph, summary, tmp};
 use std::process::Command;
-
-fn sph() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_sph"));
-    c.current_dir(root());
-    c
-}
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("sph-e2e-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
-
-fn summary(dir: &Path) -> serde_json::Value {
-    let text = std::fs::read_to_string(dir.join("summary.json")).expect("summary.json");
-    serde_json::from_str(&text).expect("valid JSON")
-}
 
 #[test]
 fn dambreak_runs_and_its_outputs_read_back() {

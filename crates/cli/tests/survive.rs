@@ -3,26 +3,11 @@
 //! `running` (never the previous run's result), and input that would mislead is
 //! refused or warned about.
 
-use std::path::{Path, PathBuf};
+mod common;
+use common::{sph, summary, tmp};
+use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
-
-fn sph() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_sph"));
-    c.current_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."));
-    c
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("sph-survive-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
-
-fn summary(dir: &Path) -> serde_json::Value {
-    let text = std::fs::read_to_string(dir.join("summary.json")).expect("summary.json");
-    serde_json::from_str(&text).expect("valid JSON")
-}
 
 /// A long dam break into `out`, returned once it has written a few output rows
 /// and then run on for `more` (the MCAP closes a chunk at least once a second).

@@ -167,6 +167,28 @@ fn scene0() -> (Scene, Source) {
     parse_scene("scene.ron", &text, &[]).unwrap()
 }
 
+/// Damages a scene file (`scene`) or a scheme file, picked by `k`, with `ms`, and
+/// requires that it reads and validates (beside the dam break or `molteni`) or
+/// gives errors with positions.
+fn damaged(scene: bool, k: prop::sample::Index, ms: &[Mutation]) -> Result<(), TestCaseError> {
+    let (scenes, schemes) = files();
+    let list = if scene { &scenes } else { &schemes };
+    let (name, text) = &list[k.index(list.len())];
+    let t = ms.iter().fold(text.clone(), |t, m| apply(&t, m));
+    let parsed = if scene {
+        parse_scene(name, &t, &[]).map(|(s, ss)| ((s, ss), scheme0()))
+    } else {
+        parse_scheme(name, &t, &[]).map(|k| (scene0(), k))
+    };
+    match parsed {
+        Err(e) => positioned(&[e], &t),
+        Ok(((s, ss), (k, ks))) => match validate(&s, &ss, &k, &ks) {
+            Err(errs) => positioned(&errs, &t),
+            Ok(()) => Ok(()),
+        },
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 768, failure_persistence: None, ..ProptestConfig::default() })]
 
@@ -175,18 +197,7 @@ proptest! {
         k in any::<prop::sample::Index>(),
         ms in prop::collection::vec(mutation(), 1..4),
     ) {
-        let (scenes, _) = files();
-        let (name, text) = &scenes[k.index(scenes.len())];
-        let t = ms.iter().fold(text.clone(), |t, m| apply(&t, m));
-        let (scheme, ksrc) = scheme0();
-        match parse_scene(name, &t, &[]) {
-            Err(e) => positioned(&[e], &t)?,
-            Ok((scene, ssrc)) => {
-                if let Err(errs) = validate(&scene, &ssrc, &scheme, &ksrc) {
-                    positioned(&errs, &t)?;
-                }
-            }
-        }
+        damaged(true, k, &ms)?;
     }
 
     #[test]
@@ -194,17 +205,6 @@ proptest! {
         k in any::<prop::sample::Index>(),
         ms in prop::collection::vec(mutation(), 1..4),
     ) {
-        let (_, schemes) = files();
-        let (name, text) = &schemes[k.index(schemes.len())];
-        let t = ms.iter().fold(text.clone(), |t, m| apply(&t, m));
-        let (scene, ssrc) = scene0();
-        match parse_scheme(name, &t, &[]) {
-            Err(e) => positioned(&[e], &t)?,
-            Ok((scheme, ksrc)) => {
-                if let Err(errs) = validate(&scene, &ssrc, &scheme, &ksrc) {
-                    positioned(&errs, &t)?;
-                }
-            }
-        }
+        damaged(false, k, &ms)?;
     }
 }

@@ -1,0 +1,32 @@
+//! What the CLI's test binaries share: the `sph` command run from the source
+//! tree, a fresh temporary folder per test, and `summary.json` read back.
+// Each test binary uses its own part of these.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// The source tree's root.
+pub fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// The `sph` binary, run in the source tree's root.
+pub fn sph() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_sph"));
+    c.current_dir(root());
+    c
+}
+
+/// An empty temporary folder for `name`, distinct per test process.
+pub fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("sph-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// `summary.json` of a run's output folder.
+pub fn summary(dir: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join("summary.json")).expect("summary.json");
+    serde_json::from_str(&text).expect("valid JSON")
+}
