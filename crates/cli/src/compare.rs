@@ -122,10 +122,7 @@ pub fn compare(a: CompareArgs) -> ExitCode {
             .join(", ")
     );
     let mut rows = run_all(&case, &jobs, parallel, threads, stop.flag.clone(), !a.quiet);
-    if !a.quiet {
-        eprintln!("timing each scheme's terms (knock-out) ...");
-    }
-    sph_compare::time_terms(&jobs, &mut rows, cores, &stop.flag);
+    sph_compare::time_terms(&jobs, &mut rows, cores, &stop.flag, !a.quiet);
     // The table: coarse to fine, schemes in the order asked for.
     let order = |n: &str| names.iter().position(|m| m == n).unwrap_or(usize::MAX);
     rows.sort_by(|x, y| {

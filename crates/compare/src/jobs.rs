@@ -6,6 +6,7 @@ use crate::cases::{Case, Scores};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 use sph_core::Dim;
+use sph_integrators::Integrator;
 use sph_scene::{Scene, SchemeSpec};
 use sph_solver::{Diagnostics, Observer, Recorder, Snapshot, Status};
 use std::collections::BTreeMap;
@@ -21,6 +22,24 @@ pub struct Job {
     pub scheme: SchemeSpec,
     /// The scene with its resolution and end time applied.
     pub scene: Scene,
+}
+
+impl Job {
+    /// The relative amount of work of the run, for the progress bar's ETA:
+    /// particles (∝ dx^−D) × steps (∝ t_end / (K_c dx), the acoustic step) × the
+    /// integrator's evaluations per step, up to a factor common to a case.
+    pub fn work(&self) -> f64 {
+        let d = self.scene.dimension as f64;
+        let kind = self.scheme.integrator;
+        let evaluations =
+            sph_integrators::AnyIntegrator::<sph_core::D2>::new(kind).evaluations_per_step();
+        let courant = self
+            .scheme
+            .time_step
+            .courant
+            .unwrap_or(kind.default_courant());
+        self.scene.t_end * self.scene.dx.powf(-(d + 1.0)) * evaluations as f64 / courant
+    }
 }
 
 /// One row of the comparison.
@@ -192,23 +211,51 @@ fn run_one(case: &Case, job: &Job, threads: usize, stop: Arc<AtomicBool>, p: &At
 /// timings do not share the cores with each other; stops early when `stop` is set.
 /// Rows that did not finish are skipped: their scheme may blow up within the
 /// timed steps, which the timings do not watch for.
-pub fn time_terms(jobs: &[Job], rows: &mut [RunRow], threads: usize, stop: &AtomicBool) {
+/// A progress bar of its own shows the timings (the last phase of a comparison).
+pub fn time_terms(
+    jobs: &[Job],
+    rows: &mut [RunRow],
+    threads: usize,
+    stop: &AtomicBool,
+    show_progress: bool,
+) {
     let Ok(pool) = rayon::ThreadPoolBuilder::new().num_threads(threads).build() else {
         return;
     };
+    let todo = rows.iter().filter(|r| r.ok()).count() as u64;
+    let bar = if show_progress && todo > 0 {
+        let b = ProgressBar::new(todo);
+        b.set_style(
+            ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] knock-out timing of the terms {wide_bar} {pos}/{len} ETA {eta}\n{msg}",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        b.enable_steady_tick(Duration::from_millis(200));
+        b
+    } else {
+        ProgressBar::hidden()
+    };
     for (job, row) in jobs.iter().zip(rows.iter_mut()) {
         if stop.load(Ordering::Relaxed) {
-            return;
+            break;
         }
         if !row.ok() {
             continue;
         }
+        bar.set_message(format!(
+            "{} dx={}",
+            job.scheme_name,
+            crate::report::Dx(job.scene.dx)
+        ));
         if let Ok(t) = pool.install(|| {
             sph_bench::term_costs(&job.scene, &job.scheme, TERM_TIMING_SECONDS, 5, threads)
         }) {
             row.term_share = t;
         }
+        bar.inc(1);
     }
+    bar.finish_and_clear();
 }
 
 /// Length of one knock-out timing for the per-term cost share.
@@ -230,8 +277,13 @@ pub fn run_all(
     let rows: Mutex<Vec<Option<RunRow>>> = Mutex::new(vec![None; n]);
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
+    // Each run reports its progress in 1/1000 of its end time; the bar weighs it
+    // by the run's share of the grid's work, so the ETA follows the work left.
+    let work: Vec<f64> = jobs.iter().map(Job::work).collect();
+    let total: f64 = work.iter().sum::<f64>().max(f64::MIN_POSITIVE);
+    let weight: Vec<f64> = work.iter().map(|w| w / total).collect();
     let bar = if show_progress {
-        let b = ProgressBar::new(1000 * n as u64);
+        let b = ProgressBar::new(1_000_000);
         b.set_style(
             ProgressStyle::with_template(
                 "{spinner} [{elapsed_precise}] {wide_bar} {percent}% ETA {eta}\n{msg}",
@@ -259,8 +311,12 @@ pub fn run_all(
             });
         }
         while done.load(Ordering::Relaxed) < n {
-            let pos: u64 = progress.iter().map(|p| p.load(Ordering::Relaxed)).sum();
-            bar.set_position(pos);
+            let pos: f64 = progress
+                .iter()
+                .zip(&weight)
+                .map(|(p, w)| p.load(Ordering::Relaxed) as f64 * w)
+                .sum();
+            bar.set_position((pos * 1000.0) as u64);
             let now: Vec<String> = (0..n)
                 .filter(|&k| running[k].load(Ordering::Relaxed))
                 .map(|k| {
@@ -286,4 +342,40 @@ pub fn run_all(
         .into_iter()
         .flatten()
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn job(scheme: &str, dx: f64) -> Job {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+        let text = std::fs::read_to_string(root.join("validation/dambreak/scene.ron")).unwrap();
+        let set = [("dx".to_string(), dx.to_string())];
+        let scene = sph_scene::parse_scene("scene.ron", &text, &set).unwrap().0;
+        let text = std::fs::read_to_string(root.join(format!("schemes/{scheme}.ron"))).unwrap();
+        let scheme_spec = sph_scene::parse_scheme(scheme, &text, &[]).unwrap().0;
+        Job {
+            scheme_name: scheme.into(),
+            scheme: scheme_spec,
+            scene,
+        }
+    }
+
+    #[test]
+    fn the_work_of_a_run_follows_its_particles_steps_and_evaluations() {
+        // 2D: half the spacing, four times the particles and twice the steps.
+        assert_relative_eq!(
+            job("molteni", 0.02).work() / job("molteni", 0.04).work(),
+            8.0,
+            max_relative = 1e-12
+        );
+        // RK4 (δ-SPH): four evaluations a step at K_c = 1.3, against one at 0.25.
+        assert_relative_eq!(
+            job("delta-sph", 0.04).work() / job("molteni", 0.04).work(),
+            (4.0 / 1.3) / (1.0 / 0.25),
+            max_relative = 1e-12
+        );
+    }
 }
