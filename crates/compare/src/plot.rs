@@ -35,10 +35,14 @@ fn bounds(pts: impl Iterator<Item = (f64, f64)>) -> Option<((f64, f64), (f64, f6
     }
     b.map(|((x0, x1), (y0, y1))| {
         let pad = |a: f64, b: f64| {
+            // A flat series (a probe still dry, a fluid at rest) gets a range of
+            // its own size, or ±1 around zero, rather than a zero-width axis.
             let d = if b > a {
                 0.05 * (b - a)
+            } else if a != 0.0 {
+                0.5 * a.abs()
             } else {
-                0.5 * a.abs().max(1e-12)
+                1.0
             };
             (a - d, b + d)
         };
@@ -181,8 +185,14 @@ pub fn curves(
                 })
                 .map_err(err)?;
             if !small {
+                // The legend shows the reference as it is drawn: points or a line.
+                let points = pts.len() <= 40;
                 ann.label(label).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], ink.stroke_width(3))
+                    if points {
+                        Circle::new((x + 10, y), 6, ink.stroke_width(2)).into_dyn()
+                    } else {
+                        PathElement::new(vec![(x, y), (x + 20, y)], ink.stroke_width(3)).into_dyn()
+                    }
                 });
             }
         }
@@ -467,6 +477,16 @@ mod tests {
             place_label((390, 100), (60, 14), AREA, &mut taken),
             (-69, -7)
         );
+    }
+
+    #[test]
+    fn a_flat_series_gets_an_axis_of_its_own_size() {
+        let b = bounds([(0.0, 0.0), (1.0, 0.0)].into_iter()).unwrap();
+        assert_eq!(b.1, (-1.0, 1.0));
+        let b = bounds([(0.0, 3.0), (1.0, 3.0)].into_iter()).unwrap();
+        assert_eq!(b.1, (1.5, 4.5));
+        let b = bounds([(0.0, 1.0), (1.0, 3.0)].into_iter()).unwrap();
+        assert_eq!(b.1, (0.9, 3.1));
     }
 
     #[test]
