@@ -60,6 +60,9 @@ enum Export {
         /// Output folder.
         #[arg(long, default_value = "vtk")]
         out: PathBuf,
+        /// Text arrays instead of raw binary ones (about 4 x larger).
+        #[arg(long)]
+        ascii: bool,
     },
 }
 
@@ -77,8 +80,16 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Cmd::Export {
-            what: Export::Vtk { run, out },
-        } => match sph_io::export_vtk(&run, &out) {
+            what: Export::Vtk { run, out, ascii },
+        } => match sph_io::export_vtk(
+            &run,
+            &out,
+            if ascii {
+                sph_io::VtkFormat::Ascii
+            } else {
+                sph_io::VtkFormat::Binary
+            },
+        ) {
             Ok(n) => {
                 crate::say!("wrote {n} snapshots to {}/particles.pvd", out.display());
                 ExitCode::SUCCESS

@@ -2,7 +2,7 @@
 //! instability and interruption leave readable output, bad input is reported.
 
 mod common;
-use common::{sph, summary, tmp};
+use common::{python_with, sph, summary, tmp};
 use std::process::Command;
 
 #[test]
@@ -442,4 +442,72 @@ fn the_mcap_time_origin_can_be_the_wall_clock() {
     assert_eq!(times[0], times[1]);
     assert_eq!(times[0].first(), Some(&0.0));
     assert!(times[0].len() >= 3);
+}
+
+/// `sph export vtk` writes zlib-compressed binary PolyData by default: VTK's own
+/// reader (the `vtk` Python package, installed into a virtual environment) reads
+/// the same points and fields as from the `--ascii` files, integer fields as
+/// integers, and the binary files are several times smaller.
+#[test]
+fn binary_vtk_files_open_in_vtk_and_match_the_ascii_ones() {
+    let out = tmp("vtk");
+    let st = sph()
+        .args(["run", "validation/dambreak/scene.ron", "--t-end", "0.2"])
+        .args([
+            "--set", "dx=0.02", "--scheme", "molteni", "--quiet", "--out",
+        ])
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let size = |dir: &std::path::Path| -> u64 {
+        std::fs::read_dir(dir)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .map(|e| e.metadata().unwrap().len())
+            .sum()
+    };
+    for (dir, extra) in [("bin", None), ("ascii", Some("--ascii"))] {
+        let mut c = sph();
+        c.args(["export", "vtk"])
+            .arg(out.join("run.mcap"))
+            .arg("--out")
+            .arg(out.join(dir));
+        c.args(extra);
+        assert!(c.status().unwrap().success());
+    }
+    let (bin, ascii) = (size(&out.join("bin")), size(&out.join("ascii")));
+    // Measured 0.29 of the ASCII size (and 0.18 of the ASCII files that printed
+    // every float with f64 digits).
+    assert!(3 * bin < ascii, "binary {bin} B, ASCII {ascii} B");
+    let pvd = std::fs::read_to_string(out.join("bin/particles.pvd")).unwrap();
+    assert!(pvd.contains("timestep=\"0.1\""), "{pvd}");
+    let python = python_with("vtk", &["vtk", "numpy"]);
+    let script = r#"
+import sys, vtk, numpy as np
+from vtk.util.numpy_support import vtk_to_numpy as arr
+def read(p):
+    r = vtk.vtkXMLPolyDataReader(); r.SetFileName(p); r.Update(); return r.GetOutput()
+b, a = read(sys.argv[1]), read(sys.argv[2])
+pd = b.GetPointData()
+names = sorted(pd.GetArrayName(i) for i in range(pd.GetNumberOfArrays()))
+same = np.array_equal(arr(a.GetPoints().GetData()), arr(b.GetPoints().GetData())) and all(
+    np.array_equal(arr(a.GetPointData().GetArray(n)), arr(pd.GetArray(n))) for n in names)
+print(b.GetNumberOfPoints(), b.GetNumberOfVerts(), ",".join(names), pd.GetArray("id").GetDataTypeAsString(), same)
+"#;
+    let o = std::process::Command::new(&python)
+        .args(["-c", script])
+        .arg(out.join("bin/particles_00002.vtp"))
+        .arg(out.join("ascii/particles_00002.vtp"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let line = String::from_utf8_lossy(&o.stdout).trim().to_string();
+    let n = summary(&out)["particles"].as_u64().unwrap();
+    assert_eq!(
+        line,
+        format!("{n} {n} density,free_surface,id,kind,pressure,velocity unsigned int True"),
+        "lambda (NaN without renormalisation) is left out"
+    );
+    std::fs::remove_dir_all(&out).ok();
 }

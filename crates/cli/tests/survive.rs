@@ -4,7 +4,7 @@
 //! refused or warned about.
 
 mod common;
-use common::{sph, summary, tmp};
+use common::{python_with, sph, summary, tmp};
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -125,21 +125,7 @@ fn stream(file: &Path) -> (usize, bool) {
 /// default, seeking reader.
 #[test]
 fn the_python_mcap_reader_reads_a_killed_run() {
-    let venv = std::env::temp_dir().join("sph-test-python-mcap");
-    let python = venv.join("bin/python");
-    if !python.is_file() {
-        let st = Command::new("python3")
-            .arg("-m")
-            .arg("venv")
-            .arg(&venv)
-            .status();
-        assert!(st.is_ok_and(|s| s.success()), "python3 -m venv");
-        let st = Command::new(venv.join("bin/pip"))
-            .args(["install", "--quiet", "mcap==1.*"])
-            .status()
-            .unwrap();
-        assert!(st.success(), "pip install mcap");
-    }
+    let python = python_with("mcap", &["mcap==1.*"]);
     let out = tmp("python");
     let mut child = long_run(&out, Duration::from_millis(2500));
     kill(&child, "KILL");

@@ -27,4 +27,4 @@ pub use series::SeriesWriter;
 /// Figures computed from recorded series (re-exported from the solver).
 pub use sph_solver::metrics;
 pub use summary::{write_atomic, write_json_atomic, RunningSummary, Summary, TimerShares};
-pub use vtk::export_vtk;
+pub use vtk::{export_vtk, VtkFormat};

@@ -63,7 +63,8 @@ pub fn read_run(path: &Path) -> Result<RunRecording, String> {
                 break;
             }
         };
-        let t = m.log_time.saturating_sub(origin) as f64 * 1e-9;
+        // Division (correctly rounded) keeps 0.05 s as 0.05, not 0.05000000000000001.
+        let t = m.log_time.saturating_sub(origin) as f64 / 1e9;
         match m.channel.topic.as_str() {
             "/particles" => {
                 let pc: PointCloud = serde_json::from_slice(&m.data)

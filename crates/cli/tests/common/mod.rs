@@ -30,3 +30,25 @@ pub fn summary(dir: &Path) -> serde_json::Value {
     let text = std::fs::read_to_string(dir.join("summary.json")).expect("summary.json");
     serde_json::from_str(&text).expect("valid JSON")
 }
+
+/// The Python of a virtual environment under the temporary folder holding
+/// `packages` (pip specifiers), created and installed on first use.
+pub fn python_with(name: &str, packages: &[&str]) -> PathBuf {
+    let venv = std::env::temp_dir().join(format!("sph-test-python-{name}"));
+    let python = venv.join("bin/python");
+    if !python.is_file() {
+        let st = Command::new("python3")
+            .arg("-m")
+            .arg("venv")
+            .arg(&venv)
+            .status();
+        assert!(st.is_ok_and(|s| s.success()), "python3 -m venv");
+        let st = Command::new(venv.join("bin/pip"))
+            .args(["install", "--quiet"])
+            .args(packages)
+            .status()
+            .unwrap();
+        assert!(st.success(), "pip install {packages:?}");
+    }
+    python
+}
