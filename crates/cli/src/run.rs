@@ -89,42 +89,25 @@ pub fn pool(n: Option<usize>) -> Result<rayon::ThreadPool, String> {
         .map_err(|e| e.to_string())
 }
 
-/// `sph run`: exit 0 when ok, 3 when unstable, 130 when interrupted, 2 on bad input.
-pub fn run(a: RunArgs) -> ExitCode {
-    if let Err(e) = crate::common::check_threads("--threads", a.threads) {
-        return crate::common::fail(e);
-    }
-    let (scene, scheme) = match load(&a.scene, &a.scheme, &a.set, a.t_end) {
-        Ok(x) => x,
-        Err(errs) => return crate::common::config_errors(errs),
-    };
-    let pool = match pool(a.threads) {
-        Ok(p) => p,
-        Err(e) => {
-            eprintln!("error: thread pool: {e}");
-            return ExitCode::from(2);
-        }
-    };
-    let threads = pool.current_num_threads();
-    let out = a
-        .out
-        .unwrap_or_else(|| PathBuf::from(format!("out/{}-{}", scene.name, scheme.name)));
+/// Creates `run.mcap` and `series.csv` in `out` (anchored at the wall clock when
+/// asked), writes the `running` summary and attaches the progress bar.
+fn open_outputs(
+    a: &RunArgs,
+    scene: &Scene,
+    scheme: &SchemeSpec,
+    out: &Path,
+    threads: usize,
+) -> Result<sph_io::RunOutputs, String> {
     let probe_names: Vec<String> = scene.probes.iter().map(|p| p.name().to_string()).collect();
-    let mut outputs = match sph_io::RunOutputs::create(&out, &probe_names) {
-        Ok(o) => o,
-        Err(e) => {
-            eprintln!("error: cannot write to {}: {e}", out.display());
-            return ExitCode::from(2);
-        }
-    };
+    let mut outputs = sph_io::RunOutputs::create(out, &probe_names)
+        .map_err(|e| format!("cannot write to {}: {e}", out.display()))?;
     if a.mcap_time_origin == TimeOrigin::WallClock {
         let now = std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)
             .map_or(0, |d| d.as_nanos() as u64);
-        if let Err(e) = outputs.anchor_at(now) {
-            eprintln!("error: writing run.mcap: {e}");
-            return ExitCode::from(2);
-        }
+        outputs
+            .anchor_at(now)
+            .map_err(|e| format!("writing run.mcap: {e}"))?;
     }
     let running = sph_io::RunningSummary::new(
         &scene.name,
@@ -133,11 +116,8 @@ pub fn run(a: RunArgs) -> ExitCode {
         scene.t_end,
         threads,
     );
-    if let Err(e) = sph_io::write_json_atomic(&out.join("summary.json"), &running) {
-        eprintln!("error: writing summary.json: {e}");
-        return ExitCode::from(2);
-    }
-    let stop = crate::common::Stop::on_signals();
+    sph_io::write_json_atomic(&out.join("summary.json"), &running)
+        .map_err(|e| format!("writing summary.json: {e}"))?;
     if !a.quiet {
         let bar = ProgressBar::new(1000);
         bar.set_style(
@@ -159,6 +139,71 @@ pub fn run(a: RunArgs) -> ExitCode {
             }
         }));
     }
+    Ok(outputs)
+}
+
+/// Prints the one-line summary of a run, and the particles it took out.
+fn print_summary(
+    out: &Path,
+    scene: &Scene,
+    scheme: &SchemeSpec,
+    summary: &sph_io::Summary,
+    report: &sph_solver::RunReport,
+) {
+    crate::say!(
+        "{}: {} with {} — {} particles ({} fluid), {} steps to t = {:.4}, {:.1} s, {:.2} M particle-steps/s, status {:?}",
+        out.display(),
+        scene.name,
+        scheme.name,
+        summary.particles,
+        summary.fluid_particles,
+        summary.steps,
+        summary.t_end,
+        summary.wall_seconds,
+        summary.particle_steps_per_second / 1e6,
+        summary.status
+    );
+    let lost = &report.outcome.lost;
+    if let Some(t) = lost.first_time {
+        let open = lost.particles - lost.out_of_band;
+        crate::say!(
+            "fluid particles taken out: {} (mass {:.4}; the first at t = {t:.4}): {open} through open sides \
+             of the domain, {} as spray out of the density band",
+            lost.particles, lost.mass, lost.out_of_band
+        );
+    }
+}
+
+/// `sph run`: exit 0 when ok, 3 when unstable, 128 + the signal's number when a
+/// signal stopped it (130 for Ctrl-C), 2 on bad input.
+pub fn run(a: RunArgs) -> ExitCode {
+    if let Err(e) = crate::common::check_threads("--threads", a.threads) {
+        return crate::common::fail(e);
+    }
+    let (scene, scheme) = match load(&a.scene, &a.scheme, &a.set, a.t_end) {
+        Ok(x) => x,
+        Err(errs) => return crate::common::config_errors(errs),
+    };
+    let pool = match pool(a.threads) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: thread pool: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let threads = pool.current_num_threads();
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("out/{}-{}", scene.name, scheme.name)));
+    let mut outputs = match open_outputs(&a, &scene, &scheme, &out, threads) {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let stop = crate::common::Stop::on_signals();
     let result =
         pool.install(|| sph_solver::run_scene(&scene, &scheme, stop.flag.clone(), &mut outputs));
     let finish = outputs.finish();
@@ -187,28 +232,7 @@ pub fn run(a: RunArgs) -> ExitCode {
         eprintln!("error: writing summary.json: {e}");
         return ExitCode::from(2);
     }
-    crate::say!(
-        "{}: {} with {} — {} particles ({} fluid), {} steps to t = {:.4}, {:.1} s, {:.2} M particle-steps/s, status {:?}",
-        out.display(),
-        scene.name,
-        scheme.name,
-        summary.particles,
-        summary.fluid_particles,
-        summary.steps,
-        summary.t_end,
-        summary.wall_seconds,
-        summary.particle_steps_per_second / 1e6,
-        summary.status
-    );
-    let lost = report.outcome.lost;
-    if let Some(t) = lost.first_time {
-        let open = lost.particles - lost.out_of_band;
-        crate::say!(
-            "fluid particles taken out: {} (mass {:.4}; the first at t = {t:.4}): {open} through open sides \
-             of the domain, {} as spray out of the density band",
-            lost.particles, lost.mass, lost.out_of_band
-        );
-    }
+    print_summary(&out, &scene, &scheme, &summary, &report);
     match report.outcome.status {
         Status::Ok => ExitCode::SUCCESS,
         Status::Unstable => {

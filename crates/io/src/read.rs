@@ -106,7 +106,12 @@ pub fn metadata(bytes: &[u8]) -> Vec<mcap::records::Metadata> {
 
 /// Log time of simulated time 0 (the `sph.time` metadata; 0 without it).
 pub fn time_origin(bytes: &[u8]) -> u64 {
-    metadata(bytes)
+    origin_of(&metadata(bytes))
+}
+
+/// Log time of simulated time 0 from a file's metadata records.
+pub fn origin_of(metadata: &[mcap::records::Metadata]) -> u64 {
+    metadata
         .iter()
         .find(|m| m.name == crate::mcap_out::TIME_METADATA)
         .and_then(|m| m.metadata.get("origin_ns"))

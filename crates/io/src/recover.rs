@@ -43,6 +43,7 @@ pub fn recover(path: &Path) -> Result<Recovered, String> {
             Err(_) => break,
         }
     }
+    let metadata = crate::read::metadata(&bytes);
     let mut found = Recovered {
         was_complete: complete,
         messages: kept.len(),
@@ -51,7 +52,7 @@ pub fn recover(path: &Path) -> Result<Recovered, String> {
             .filter(|m| m.channel.topic == "/particles")
             .count(),
         t_last: kept.last().map_or(0.0, |m| {
-            m.log_time.saturating_sub(crate::read::time_origin(&bytes)) as f64 * 1e-9
+            m.log_time.saturating_sub(crate::read::origin_of(&metadata)) as f64 / 1e9
         }),
     };
     if complete {
@@ -66,8 +67,8 @@ pub fn recover(path: &Path) -> Result<Recovered, String> {
         .profile("")
         .create(file)
         .map_err(|e| err(&e))?;
-    for m in crate::read::metadata(&bytes) {
-        w.write_metadata(&m).map_err(|e| err(&e))?;
+    for m in &metadata {
+        w.write_metadata(m).map_err(|e| err(&e))?;
     }
     // Source channel id -> new channel id.
     let mut channels: BTreeMap<u16, u16> = BTreeMap::new();

@@ -24,10 +24,28 @@ pub enum VtkFormat {
     Ascii,
 }
 
-/// One array of a piece: its name, VTK type, components and little-endian values.
+/// The VTK type of an array's values.
+#[derive(Copy, Clone, PartialEq, Eq)]
+enum Ty {
+    Float32,
+    UInt32,
+    Int32,
+}
+
+impl Ty {
+    fn name(self) -> &'static str {
+        match self {
+            Ty::Float32 => "Float32",
+            Ty::UInt32 => "UInt32",
+            Ty::Int32 => "Int32",
+        }
+    }
+}
+
+/// One array of a piece: its name, VTK type, components and values.
 struct Array {
     name: &'static str,
-    ty: &'static str,
+    ty: Ty,
     components: usize,
     /// Values as f64 (the writer converts to `ty`).
     values: Vec<f64>,
@@ -46,13 +64,13 @@ fn arrays(s: &SnapshotData) -> (Array, Vec<Array>, [Array; 2]) {
     };
     let points = Array {
         name: "Points",
-        ty: "Float32",
+        ty: Ty::Float32,
         components: 3,
         values: interleave("x", "y", "z"),
     };
     let mut data = vec![Array {
         name: "velocity",
-        ty: "Float32",
+        ty: Ty::Float32,
         components: 3,
         values: interleave("vx", "vy", "vz"),
     }];
@@ -64,7 +82,11 @@ fn arrays(s: &SnapshotData) -> (Array, Vec<Array>, [Array; 2]) {
         if values.is_empty() || values.iter().all(|v| v.is_nan()) {
             continue;
         }
-        let ty = if datatype == 7 { "Float32" } else { "UInt32" };
+        let ty = if datatype == 7 {
+            Ty::Float32
+        } else {
+            Ty::UInt32
+        };
         data.push(Array {
             name,
             ty,
@@ -75,13 +97,13 @@ fn arrays(s: &SnapshotData) -> (Array, Vec<Array>, [Array; 2]) {
     let verts = [
         Array {
             name: "connectivity",
-            ty: "Int32",
+            ty: Ty::Int32,
             components: 1,
             values: (0..n).map(|i| i as f64).collect(),
         },
         Array {
             name: "offsets",
-            ty: "Int32",
+            ty: Ty::Int32,
             components: 1,
             values: (1..=n).map(|i| i as f64).collect(),
         },
@@ -94,9 +116,9 @@ fn bytes(a: &Array) -> Vec<u8> {
     let mut out = Vec::with_capacity(4 * a.values.len());
     for &v in &a.values {
         match a.ty {
-            "Float32" => out.extend_from_slice(&(v as f32).to_le_bytes()),
-            "UInt32" => out.extend_from_slice(&(v as u32).to_le_bytes()),
-            _ => out.extend_from_slice(&(v as i32).to_le_bytes()),
+            Ty::Float32 => out.extend_from_slice(&(v as f32).to_le_bytes()),
+            Ty::UInt32 => out.extend_from_slice(&(v as u32).to_le_bytes()),
+            Ty::Int32 => out.extend_from_slice(&(v as i32).to_le_bytes()),
         }
     }
     out
@@ -126,7 +148,9 @@ fn piece(s: &SnapshotData, format: VtkFormat) -> Vec<u8> {
     let mut array = |xml: &mut String, a: &Array| {
         let head = format!(
             "<DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\"",
-            a.ty, a.name, a.components
+            a.ty.name(),
+            a.name,
+            a.components
         );
         match format {
             VtkFormat::Binary => {
@@ -148,8 +172,8 @@ fn piece(s: &SnapshotData, format: VtkFormat) -> Vec<u8> {
                     let line: Vec<String> = row
                         .iter()
                         .map(|v| match a.ty {
-                            "Float32" => format!("{}", *v as f32),
-                            _ => format!("{}", *v as i64),
+                            Ty::Float32 => format!("{}", *v as f32),
+                            Ty::UInt32 | Ty::Int32 => format!("{}", *v as i64),
                         })
                         .collect();
                     let _ = writeln!(xml, "{}", line.join(" "));

@@ -10,26 +10,27 @@
 
 use crate::setup::ParticleSet;
 use sph_core::{Dim, Kind, Vector};
-use sph_scene::{Scene, Wall};
-use std::collections::HashMap;
+use sph_neighbours::{CellList, Grid};
+use sph_scene::{Scene, SchemeSpec, Wall};
 
-/// Checks the generated particles `set` of `scene` (with the wall layers
-/// `layers` thick); `Err` names the first overlapping (block, wall) pair.
-pub fn check<D: Dim>(scene: &Scene, set: &ParticleSet<D>, layers: f64) -> Result<(), String> {
+/// Checks the generated particles `set` of `scene` with `scheme` (which sets the
+/// wall layers); `Err` names the first overlapping (block, wall) pair.
+pub fn check<D: Dim>(
+    scene: &Scene,
+    scheme: &SchemeSpec,
+    set: &ParticleSet<D>,
+) -> Result<(), String> {
     let dx = scene.dx;
-    let cell = |x: D::V| -> [i64; 3] {
-        let mut c = [0; 3];
-        for (a, v) in c.iter_mut().enumerate().take(D::N) {
-            *v = (x.get(a) / dx).floor() as i64;
-        }
-        c
+    let layers = crate::setup::layers(scene, scheme);
+    // Wall particles within Δx/2 of a fluid particle, through the project's cell
+    // list (periodic images included). A domain the grid refuses is reported
+    // when the simulation is built.
+    let config = crate::sim_config::<D>(scene, scheme);
+    let Ok(grid) = Grid::new(D::N, config.min, config.max, config.periodic, dx) else {
+        return Ok(());
     };
-    let mut walls: HashMap<[i64; 3], Vec<usize>> = HashMap::new();
-    for i in (0..set.len()).filter(|&i| set.kind[i] == Kind::Wall) {
-        walls.entry(cell(set.state.x[i])).or_default().push(i);
-    }
-    let reach: i64 = 1;
-    let span = |a: usize| if a < D::N { -reach..=reach } else { 0..=0 };
+    let mut cells = CellList::<D>::new(grid, 0.5 * dx * (1.0 - 1e-9), 0.0);
+    cells.build(&set.state.x);
     // (block, wall) -> (count, first position).
     let mut found: Vec<((usize, usize), usize, D::V)> = Vec::new();
     let mut note = |block: usize, wall: usize, x: D::V| match found
@@ -39,9 +40,9 @@ pub fn check<D: Dim>(scene: &Scene, set: &ParticleSet<D>, layers: f64) -> Result
         Some(f) => f.1 += 1,
         None => found.push(((block, wall), 1, x)),
     };
+    let origin = |i: usize| set.origin.get(i).copied().unwrap_or(0);
     for i in (0..set.len()).filter(|&i| set.kind[i] == Kind::Fluid) {
         let x = set.state.x[i];
-        let block = set.origin.get(i).copied().unwrap_or(0);
         let inside_tank = scene.walls.iter().position(|w| match w {
             Wall::Tank { min, max, open_top } => {
                 let inner = (0..D::N).all(|a| x.get(a) >= min[a] && x.get(a) <= max[a]);
@@ -58,24 +59,17 @@ pub fn check<D: Dim>(scene: &Scene, set: &ParticleSet<D>, layers: f64) -> Result
             _ => false,
         });
         if let Some(w) = inside_tank {
-            note(block, w, x);
+            note(origin(i), w, x);
             continue;
         }
-        let c = cell(x);
-        'near: for di in span(0) {
-            for dj in span(1) {
-                for dk in span(2) {
-                    let Some(list) = walls.get(&[c[0] + di, c[1] + dj, c[2] + dk]) else {
-                        continue;
-                    };
-                    for &j in list {
-                        if (set.state.x[j] - x).norm2() < 0.25 * dx * dx * (1.0 - 1e-9) {
-                            note(block, set.origin.get(j).copied().unwrap_or(0), x);
-                            break 'near;
-                        }
-                    }
-                }
+        let mut wall = None;
+        cells.for_each_near(&set.state.x, x, |j, _, _| {
+            if wall.is_none() && set.kind[j] == Kind::Wall {
+                wall = Some(origin(j));
             }
+        });
+        if let Some(w) = wall {
+            note(origin(i), w, x);
         }
     }
     let Some(&((block, wall), n, x)) = found.first() else {

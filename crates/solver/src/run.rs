@@ -52,7 +52,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>, I: Integrator<D>> Run<D, K, T, I> {
         if set.fluid_count() == 0 {
             return Err("the scene generates no fluid particle".into());
         }
-        crate::overlap::check(scene, &set, setup::layers(scene, scheme))?;
+        crate::overlap::check(scene, scheme, &set)?;
         let kernel = K::new(smoothing_length(scene), D::N);
         let sim = Simulation::new(set, kernel, terms, sim_config::<D>(scene, scheme))
             .map_err(|e| format!("domain: {e}"))?;

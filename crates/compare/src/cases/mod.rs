@@ -239,13 +239,7 @@ impl CaseInfo<'_> {
             .filter_map(|p| {
                 let name = p.name();
                 let references = self.references_of(name);
-                let (what, unit) = match p {
-                    Probe::Pressure { .. } => ("pressure", "p / (ρ0 g H)"),
-                    Probe::WaterHeight { .. } if !references.is_empty() => {
-                        ("water height", "h / H")
-                    }
-                    _ => return None,
-                };
+                let (what, unit) = ProbeCurve::of(p, !references.is_empty())?.labels();
                 Some(CurvePlot {
                     curve: name.to_string(),
                     title: format!("{}: {what} at {name}", self.name),
@@ -257,6 +251,42 @@ impl CaseInfo<'_> {
                 })
             })
             .collect()
+    }
+}
+
+/// The probes every case plots and scores as curves, in hydrostatic units.
+#[derive(Copy, Clone)]
+enum ProbeCurve {
+    /// Every pressure probe.
+    Pressure,
+    /// A water-height probe with a reference curve (the standing wave scores
+    /// its own `eta` curve).
+    Height,
+}
+
+impl ProbeCurve {
+    fn of(p: &Probe, has_reference: bool) -> Option<ProbeCurve> {
+        match p {
+            Probe::Pressure { .. } => Some(ProbeCurve::Pressure),
+            Probe::WaterHeight { .. } if has_reference => Some(ProbeCurve::Height),
+            _ => None,
+        }
+    }
+
+    /// What it is and its axis label.
+    fn labels(self) -> (&'static str, &'static str) {
+        match self {
+            ProbeCurve::Pressure => ("pressure", "p / (ρ0 g H)"),
+            ProbeCurve::Height => ("water height", "h / H"),
+        }
+    }
+
+    /// The unit its values are divided by.
+    fn scale(self, sc: &sph_solver::HydrostaticScales) -> f64 {
+        match self {
+            ProbeCurve::Pressure => sc.pressure,
+            ProbeCurve::Height => sc.height,
+        }
     }
 }
 
@@ -384,13 +414,10 @@ impl Case {
         let t = rec.times();
         for p in &scene.probes {
             let has_reference = self.references.iter().any(|r| r.probe == p.name());
-            let unit = match p {
-                Probe::Pressure { .. } => sc.pressure,
-                // Water heights are plotted against their data only (the
-                // standing wave scores its own `eta` curve).
-                Probe::WaterHeight { .. } if has_reference => sc.height,
-                _ => continue,
+            let Some(curve) = ProbeCurve::of(p, has_reference) else {
+                continue;
             };
+            let unit = curve.scale(&sc);
             if let Some(v) = rec.probe(p.name()) {
                 let points: Vec<(f64, f64)> = t
                     .iter()

@@ -80,7 +80,7 @@ fn fluid_reaching_into_an_obstacle_is_cut_out_not_refused() {
         setup::particles::<D2>(&base, &scheme),
     );
     assert!(moved.fluid_count() < kept.fluid_count());
-    assert!(overlap::check(&s, &moved, setup::layers(&s, &scheme)).is_ok());
+    assert!(overlap::check(&s, &scheme, &moved).is_ok());
 }
 
 #[test]
@@ -103,16 +103,8 @@ fn no_validation_scene_generates_fluid_in_a_wall() {
             let dx = format!("{:?}", s0.dx * f);
             let s = scene(case, &[("dx", &dx)]);
             let r = match s.dimension {
-                2 => overlap::check(
-                    &s,
-                    &setup::particles::<D2>(&s, &scheme),
-                    setup::layers(&s, &scheme),
-                ),
-                _ => overlap::check(
-                    &s,
-                    &setup::particles::<D3>(&s, &scheme),
-                    setup::layers(&s, &scheme),
-                ),
+                2 => overlap::check(&s, &scheme, &setup::particles::<D2>(&s, &scheme)),
+                _ => overlap::check(&s, &scheme, &setup::particles::<D3>(&s, &scheme)),
             };
             assert!(r.is_ok(), "{case} at dx = {dx}: {}", r.unwrap_err());
             checked += 1;
