@@ -115,6 +115,48 @@ impl<D: Dim> Aux<D> {
         retain_mask(&mut self.surface_region, keep);
         retain_mask(&mut self.strain, keep);
     }
+
+    /// Reorders every filled field like the particles (see
+    /// [`crate::permute_in_place`]; `done` is its scratch bit set).
+    pub fn permute(&mut self, order: &[u32], done: &mut Vec<u64>) {
+        use crate::state::permute_in_place as p;
+        let Aux {
+            l_matrix,
+            lambda,
+            grad_rho,
+            grad_p,
+            grad_u,
+            normal,
+            div_u,
+            delta_u,
+            free_surface,
+            surface_region,
+            strain,
+        } = self;
+        let n = order.len();
+        let full = |len: usize| len == n;
+        if full(l_matrix.len()) {
+            p(l_matrix, order, done);
+        }
+        if full(grad_u.len()) {
+            p(grad_u, order, done);
+        }
+        for v in [grad_rho, grad_p, normal, delta_u] {
+            if full(v.len()) {
+                p(v, order, done);
+            }
+        }
+        for v in [lambda, div_u, strain] {
+            if full(v.len()) {
+                p(v, order, done);
+            }
+        }
+        for v in [free_surface, surface_region] {
+            if full(v.len()) {
+                p(v, order, done);
+            }
+        }
+    }
 }
 
 /// Per-particle quantities derived from the state once per evaluation, so that

@@ -287,6 +287,9 @@ impl<D: Dim, K: Kernel, T: Shaped<D>> Simulation<D, K, T> {
         permute_in_place(&mut self.id, order, done);
         permute_in_place(&mut self.step.advance, order, done);
         self.rates.permute(order, done);
+        // The pre-pass results stay readable between steps (the time-step bound
+        // of δ-LES reads the strain before the next evaluation).
+        self.passes.aux.permute(order, done);
         self.cells.reordered(&self.state.x);
         self.build_list();
         self.timers.neighbours += t0.elapsed();
