@@ -3,7 +3,7 @@
 use crate::common::{case_folder, check_threads, config_errors, cores, fail, scheme_names, Stop};
 use crate::run;
 use clap::Args;
-use sph_compare::{run_all, Case, Job};
+use sph_compare::{run_all_kept, Case, Job};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -38,6 +38,12 @@ pub struct CompareArgs {
     /// Output folder (default: out/compare/<case>/).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Go on with an interrupted comparison into the same output folder: the
+    /// runs that finished are kept, the interrupted ones go on from their
+    /// checkpoints (the same arguments give the same runs; a run whose scene or
+    /// scheme changed starts again).
+    #[arg(long)]
+    pub resume: bool,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -88,11 +94,12 @@ pub fn compare(a: CompareArgs) -> ExitCode {
         for name in &names {
             let mut set = a.set.clone();
             set.push(format!("dx={dx:?}"));
-            match run::load(&scene_file, name, &set, t_end) {
-                Ok((scene, scheme)) => jobs.push(Job {
+            match run::load_with_source(&scene_file, name, &set, t_end) {
+                Ok((scene, scheme, source)) => jobs.push(Job {
                     scheme_name: name.clone(),
                     scheme,
                     scene,
+                    source,
                 }),
                 Err(errs) if explicit => return config_errors(errs),
                 Err(errs) => eprintln!(
@@ -121,7 +128,30 @@ pub fn compare(a: CompareArgs) -> ExitCode {
             .collect::<Vec<_>>()
             .join(", ")
     );
-    let mut rows = run_all(&case, &jobs, parallel, threads, stop.flag.clone(), !a.quiet);
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("out/compare/{}", case.name)));
+    // Each run's checkpoints and finished row: kept for `--resume`, else cleared.
+    let runs = out.join("runs");
+    if !a.resume {
+        let _ = std::fs::remove_dir_all(&runs);
+    }
+    let mut rows = run_all_kept(
+        &case,
+        &jobs,
+        parallel,
+        threads,
+        stop.flag.clone(),
+        !a.quiet,
+        Some(&runs),
+    );
+    if stop.stopped() {
+        eprintln!(
+            "interrupted: the same command with --resume goes on from each run's checkpoint ({})",
+            runs.display()
+        );
+    }
     sph_compare::time_terms(&jobs, &mut rows, cores, &stop.flag, !a.quiet);
     // The table: coarse to fine, schemes in the order asked for.
     let order = |n: &str| names.iter().position(|m| m == n).unwrap_or(usize::MAX);
@@ -131,9 +161,6 @@ pub fn compare(a: CompareArgs) -> ExitCode {
     });
     let (primary, _) = case.primary();
     crate::say!("{}", sph_compare::table(&rows, &primary));
-    let out = a
-        .out
-        .unwrap_or_else(|| PathBuf::from(format!("out/compare/{}", case.name)));
     match sph_compare::write(&out, &case, &case.plots(&jobs[0].scene), &rows, a.quick) {
         Ok((files, warnings)) => {
             for w in warnings {

@@ -3,6 +3,7 @@
 use crate::presets;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
+use sph_io::RunSource;
 use sph_scene::{parse_override, parse_scene, validate, ConfigError, Scene, SchemeSpec};
 use sph_solver::Status;
 use std::path::{Path, PathBuf};
@@ -12,8 +13,9 @@ use std::time::Instant;
 /// Arguments of `sph run`.
 #[derive(Args)]
 pub struct RunArgs {
-    /// Scene file (RON).
-    pub scene: PathBuf,
+    /// Scene file (RON); not with `--restart`, which reads it from the checkpoint.
+    #[arg(required_unless_present = "restart")]
+    pub scene: Option<PathBuf>,
     /// Scheme preset name (see `sph schemes`) or a scheme file.
     #[arg(long, default_value = "plain-wcsph")]
     pub scheme: String,
@@ -35,6 +37,15 @@ pub struct RunArgs {
     /// Foxglove shows the run's date instead of 1970).
     #[arg(long, value_enum, default_value = "zero")]
     pub mcap_time_origin: TimeOrigin,
+    /// Simulated seconds between checkpoints (`checkpoint.bin` in the output
+    /// folder, replaced at each; one is also written at every clean stop).
+    /// Default: the scene's snapshot interval; 0: none.
+    #[arg(long, value_name = "T")]
+    pub checkpoint_every: Option<f64>,
+    /// Go on from the checkpoint of the run in DIR, into its outputs (scene and
+    /// scheme as the run had them; `--t-end` extends it).
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["scheme", "set", "out"])]
+    pub restart: Option<PathBuf>,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -56,6 +67,16 @@ pub fn load(
     set: &[String],
     t_end: Option<f64>,
 ) -> Result<(Scene, SchemeSpec), Vec<ConfigError>> {
+    load_with_source(scene, scheme, set, t_end).map(|(s, k, _)| (s, k))
+}
+
+/// [`load`], with the texts the run is made from (for its checkpoints).
+pub fn load_with_source(
+    scene: &Path,
+    scheme: &str,
+    set: &[String],
+    t_end: Option<f64>,
+) -> Result<(Scene, SchemeSpec, RunSource), Vec<ConfigError>> {
     let mut sets = Vec::new();
     for s in set {
         sets.push(parse_override(s).map_err(|e| vec![e])?);
@@ -76,7 +97,16 @@ pub fn load(
     let (scene, ssrc) = parse_scene(&label, &text, &sets).map_err(|e| vec![e])?;
     let (scheme, ksrc) = presets::load(scheme, &sets).map_err(|e| vec![e])?;
     validate(&scene, &ssrc, &scheme, &ksrc)?;
-    Ok((scene, scheme))
+    // Fluid generated inside a wall, reported at the block in the scene file.
+    sph_solver::overlap::check_scene(&scene, &scheme)
+        .map_err(|o| vec![ssrc.error_at(&format!("blocks[{}]", o.block), o.message)])?;
+    let source = RunSource {
+        scene_file: ssrc.file,
+        scene_text: ssrc.text,
+        scheme_file: ksrc.file,
+        scheme_text: ksrc.text,
+    };
+    Ok((scene, scheme, source))
 }
 
 /// A pool of `n` threads (default: all cores). The time loop runs inside it, so that
@@ -97,11 +127,16 @@ fn open_outputs(
     scheme: &SchemeSpec,
     out: &Path,
     threads: usize,
+    resume: Option<&sph_io::OutputMarks>,
 ) -> Result<sph_io::RunOutputs, String> {
     let probe_names: Vec<String> = scene.probes.iter().map(|p| p.name().to_string()).collect();
-    let mut outputs = sph_io::RunOutputs::create(out, &probe_names)
-        .map_err(|e| format!("cannot write to {}: {e}", out.display()))?;
-    if a.mcap_time_origin == TimeOrigin::WallClock {
+    let mut outputs = match resume {
+        None => sph_io::RunOutputs::create(out, &probe_names)
+            .map_err(|e| format!("cannot write to {}: {e}", out.display()))?,
+        Some(marks) => sph_io::RunOutputs::resume(out, &probe_names, marks)
+            .map_err(|e| format!("cannot go on with the outputs in {}: {e}", out.display()))?,
+    };
+    if a.mcap_time_origin == TimeOrigin::WallClock && resume.is_none() {
         let now = std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)
             .map_or(0, |d| d.as_nanos() as u64);
@@ -174,38 +209,113 @@ fn print_summary(
     }
 }
 
+/// What a run starts from: its scene and scheme, the texts they were read
+/// from, the output folder and, on a restart, the checkpoint.
+struct Start {
+    scene: Scene,
+    scheme: SchemeSpec,
+    source: RunSource,
+    out: PathBuf,
+    resume: Option<sph_io::CheckpointFile>,
+}
+
+/// The run's scene and scheme, from the files or from the checkpoint of
+/// `--restart` (then with `--t-end` applied).
+fn start(a: &RunArgs) -> Result<Start, ExitCode> {
+    let Some(dir) = &a.restart else {
+        let scene_file = a.scene.as_deref().unwrap_or(Path::new(""));
+        let (scene, scheme, source) = load_with_source(scene_file, &a.scheme, &a.set, a.t_end)
+            .map_err(crate::common::config_errors)?;
+        let out = a
+            .out
+            .clone()
+            .unwrap_or_else(|| PathBuf::from(format!("out/{}-{}", scene.name, scheme.name)));
+        return Ok(Start {
+            scene,
+            scheme,
+            source,
+            out,
+            resume: None,
+        });
+    };
+    if a.scene.is_some() {
+        return Err(crate::common::fail(
+            "--restart reads the scene from the checkpoint: give no scene file",
+        ));
+    }
+    let file = sph_io::checkpoint::read(&dir.join(sph_io::checkpoint::FILE_NAME))
+        .map_err(crate::common::fail)?;
+    let src = &file.source;
+    let sets: Vec<(String, String)> = a
+        .t_end
+        .map(|t| ("t_end".to_string(), format!("{t:?}")))
+        .into_iter()
+        .collect();
+    let (scene, ssrc) = parse_scene(&src.scene_file, &src.scene_text, &sets)
+        .map_err(|e| crate::common::config_errors(vec![e]))?;
+    let (scheme, ksrc) = sph_scene::parse_scheme(&src.scheme_file, &src.scheme_text, &[])
+        .map_err(|e| crate::common::config_errors(vec![e]))?;
+    validate(&scene, &ssrc, &scheme, &ksrc).map_err(crate::common::config_errors)?;
+    let t = file.checkpoint.time();
+    if scene.t_end <= t + 1e-12 * scene.t_end {
+        // Shortest form of the time (an output time carries round-off).
+        let t = (t * 1e9).round() / 1e9;
+        return Err(crate::common::fail(format!(
+            "the run in {} reached its end time t = {t}; give a later --t-end to extend it",
+            dir.display()
+        )));
+    }
+    Ok(Start {
+        scene,
+        scheme,
+        source: file.source.clone(),
+        out: dir.clone(),
+        resume: Some(file),
+    })
+}
+
 /// `sph run`: exit 0 when ok, 3 when unstable, 128 + the signal's number when a
 /// signal stopped it (130 for Ctrl-C), 2 on bad input.
 pub fn run(a: RunArgs) -> ExitCode {
     if let Err(e) = crate::common::check_threads("--threads", a.threads) {
         return crate::common::fail(e);
     }
-    let (scene, scheme) = match load(&a.scene, &a.scheme, &a.set, a.t_end) {
-        Ok(x) => x,
-        Err(errs) => return crate::common::config_errors(errs),
+    let every = a.checkpoint_every;
+    if every.is_some_and(|t| !(t >= 0.0 && t.is_finite())) {
+        return crate::common::fail("--checkpoint-every: expected a time ≥ 0 in seconds");
+    }
+    let Start {
+        scene,
+        scheme,
+        source,
+        out,
+        resume,
+    } = match start(&a) {
+        Ok(s) => s,
+        Err(code) => return code,
     };
     let pool = match pool(a.threads) {
         Ok(p) => p,
-        Err(e) => {
-            eprintln!("error: thread pool: {e}");
-            return ExitCode::from(2);
-        }
+        Err(e) => return crate::common::fail(format!("thread pool: {e}")),
     };
     let threads = pool.current_num_threads();
-    let out = a
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from(format!("out/{}-{}", scene.name, scheme.name)));
-    let mut outputs = match open_outputs(&a, &scene, &scheme, &out, threads) {
+    let marks = resume.as_ref().map(|f| &f.outputs);
+    let mut outputs = match open_outputs(&a, &scene, &scheme, &out, threads, marks) {
         Ok(o) => o,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
+        Err(e) => return crate::common::fail(e),
     };
+    outputs.source = Some(source);
     let stop = crate::common::Stop::on_signals();
-    let result =
-        pool.install(|| sph_solver::run_scene(&scene, &scheme, stop.flag.clone(), &mut outputs));
+    let interval = scene.snapshot_interval.unwrap_or(scene.output_interval);
+    let opts = sph_solver::RunOptions {
+        stop: stop.flag.clone(),
+        checkpoint_every: match every {
+            None => Some(interval),
+            Some(t) => (t > 0.0).then_some(t),
+        },
+        resume: resume.as_ref().map(|f| &f.checkpoint),
+    };
+    let result = pool.install(|| sph_solver::run_scene_with(&scene, &scheme, &opts, &mut outputs));
     let finish = outputs.finish();
     outputs.on_progress = None;
     let mut report = match result {
@@ -228,9 +338,9 @@ pub fn run(a: RunArgs) -> ExitCode {
     }
     let mut summary = sph_io::Summary::new(&scene.name, scene.dimension, &report, threads);
     summary.pressure_noise = sph_solver::metrics::pressure_noise(&scene, &outputs.history);
+    summary.restarted_from = resume.as_ref().map(|f| f.checkpoint.time());
     if let Err(e) = sph_io::write_json_atomic(&out.join("summary.json"), &summary) {
-        eprintln!("error: writing summary.json: {e}");
-        return ExitCode::from(2);
+        return crate::common::fail(format!("writing summary.json: {e}"));
     }
     print_summary(&out, &scene, &scheme, &summary, &report);
     match report.outcome.status {

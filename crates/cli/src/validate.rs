@@ -89,11 +89,12 @@ pub fn validate(a: ValidateArgs) -> ExitCode {
         for (scheme, set) in &keys {
             let mut set = set.clone();
             set.push(format!("dx={:?}", level.dx));
-            match run::load(&scene_file, scheme, &set, level.t_end) {
-                Ok((scene, spec)) => jobs.push(Job {
+            match run::load_with_source(&scene_file, scheme, &set, level.t_end) {
+                Ok((scene, spec, source)) => jobs.push(Job {
                     scheme_name: scheme.clone(),
                     scheme: spec,
                     scene,
+                    source,
                 }),
                 Err(errs) => return config_errors(errs),
             }

@@ -298,3 +298,94 @@ fn a_stability_sweep_reports_every_point_and_draws_the_map() {
     );
     assert!(is_png(&out.join("stability_map.png")));
 }
+
+/// `sph compare` of two schemes on the dam break into `out`, one thread per run.
+fn small_comparison(out: &Path, resume: bool) -> std::process::Command {
+    let mut c = sph();
+    c.args(["compare", "dambreak", "--schemes", "molteni,delta-sph"])
+        .args(["--resolutions", "0.06", "--t-end", "1.0", "--jobs", "2"])
+        .args(["--threads", "1", "--quiet", "--out"])
+        .arg(out);
+    if resume {
+        c.arg("--resume");
+    }
+    c
+}
+
+/// The figures of a row that do not depend on timing.
+fn figures(r: &serde_json::Value) -> serde_json::Value {
+    let keep = [
+        "scheme",
+        "dx",
+        "status",
+        "steps",
+        "rhs_evaluations",
+        "t_reached",
+        "mass_drift",
+        "metrics",
+        "energy_error",
+        "noise_index",
+        "particles",
+    ];
+    keep.iter()
+        .map(|k| (k.to_string(), r[*k].clone()))
+        .collect()
+}
+
+#[test]
+fn an_interrupted_comparison_resumes_from_its_checkpoints() {
+    let (through, stopped) = (tmp("through"), tmp("stopped"));
+    assert!(small_comparison(&through, false)
+        .status()
+        .unwrap()
+        .success());
+    let mut child = small_comparison(&stopped, false).spawn().unwrap();
+    // Both runs have written a checkpoint: stop them.
+    let start = std::time::Instant::now();
+    let checkpoints = || {
+        std::fs::read_dir(stopped.join("runs")).map_or(0, |d| {
+            d.filter(|e| {
+                e.as_ref()
+                    .is_ok_and(|e| e.path().join("checkpoint.bin").exists())
+            })
+            .count()
+        })
+    };
+    while checkpoints() < 2 && start.elapsed().as_secs() < 120 {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let st = std::process::Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    assert_eq!(child.wait().unwrap().code(), Some(143));
+    let m = metrics(&stopped);
+    let statuses: Vec<_> = m["runs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["status"].clone())
+        .collect();
+    assert!(statuses.iter().all(|s| s == "interrupted"), "{statuses:?}");
+    assert!(small_comparison(&stopped, true).status().unwrap().success());
+    let (a, b) = (metrics(&through), metrics(&stopped));
+    let rows = |m: &serde_json::Value| -> Vec<serde_json::Value> {
+        m["runs"].as_array().unwrap().iter().map(figures).collect()
+    };
+    assert_eq!(rows(&a), rows(&b));
+    // Resumed again, every finished run is kept as it is (its wall time too).
+    assert!(small_comparison(&stopped, true).status().unwrap().success());
+    let wall = |m: &serde_json::Value| -> Vec<serde_json::Value> {
+        m["runs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| r["wall_seconds"].clone())
+            .collect()
+    };
+    assert_eq!(wall(&b), wall(&metrics(&stopped)));
+    for d in [through, stopped] {
+        std::fs::remove_dir_all(d).ok();
+    }
+}

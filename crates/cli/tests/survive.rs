@@ -190,6 +190,28 @@ fn thread_counts_are_checked() {
 }
 
 #[test]
+fn fluid_inside_a_wall_is_located_in_the_scene_file() {
+    let o = sph()
+        .args(["run", "validation/dambreak/scene.ron"])
+        .args(["--set", "blocks[0].min=[-0.1, 0.0]", "--quiet", "--out"])
+        .arg(tmp("overlap"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    // The block's line in validation/dambreak/scene.ron.
+    let text =
+        std::fs::read_to_string(common::root().join("validation/dambreak/scene.ron")).unwrap();
+    let line = 1 + text.lines().position(|l| l.contains("Box(")).unwrap();
+    assert!(
+        err.contains(&format!("validation/dambreak/scene.ron:{line}:"))
+            && err.contains("field `blocks[0]`")
+            && err.contains("blocks[0] overlaps walls[0] (Tank)"),
+        "{err}"
+    );
+}
+
+#[test]
 fn a_malformed_set_names_its_own_key() {
     for (set, what) in [("dx=", "empty"), ("dx=0.04,t_end=1", "not one RON value")] {
         let o = sph()

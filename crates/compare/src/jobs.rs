@@ -3,12 +3,13 @@
 //! row — a run that blows up or fails to start does not stop the others.
 
 use crate::cases::{Case, Scores};
+use crate::resume::RunDir;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 use sph_core::Dim;
 use sph_integrators::Integrator;
 use sph_scene::{Scene, SchemeSpec};
-use sph_solver::{Diagnostics, Observer, Recorder, Snapshot, Status};
+use sph_solver::{Checkpoint, Diagnostics, Observer, Recorder, Snapshot, Status};
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
@@ -22,6 +23,9 @@ pub struct Job {
     pub scheme: SchemeSpec,
     /// The scene with its resolution and end time applied.
     pub scene: Scene,
+    /// The texts the scene and scheme were read from (after overrides): what
+    /// identifies the run when a comparison is resumed.
+    pub source: sph_io::RunSource,
 }
 
 impl Job {
@@ -43,7 +47,7 @@ impl Job {
 }
 
 /// One row of the comparison.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct RunRow {
     /// Scheme name.
     pub scheme: String,
@@ -104,11 +108,13 @@ impl RunRow {
     }
 }
 
-/// Records the run and publishes its progress (fraction of t_end, in 1/1000).
+/// Records the run and publishes its progress (fraction of t_end, in 1/1000);
+/// keeps its checkpoints in its run folder when the comparison keeps them.
 struct Tracker<'a> {
     rec: Recorder,
     t_end: f64,
     progress: &'a AtomicU64,
+    keep: Option<(&'a RunDir, &'a sph_io::RunSource)>,
 }
 
 impl<D: Dim> Observer<D> for Tracker<'_> {
@@ -122,9 +128,29 @@ impl<D: Dim> Observer<D> for Tracker<'_> {
         let f = (t / self.t_end * 1000.0).clamp(0.0, 1000.0) as u64;
         self.progress.store(f, Ordering::Relaxed);
     }
+    fn checkpoint(&mut self, ck: &Checkpoint) -> std::io::Result<()> {
+        match self.keep {
+            Some((dir, source)) => dir.save_checkpoint(ck, source, &self.rec),
+            None => Ok(()),
+        }
+    }
 }
 
-fn run_one(case: &Case, job: &Job, threads: usize, stop: Arc<AtomicBool>, p: &AtomicU64) -> RunRow {
+/// Runs `job` (or keeps its finished row, or goes on from its checkpoint, when
+/// `keep` holds them) and scores it.
+fn run_one(
+    case: &Case,
+    job: &Job,
+    threads: usize,
+    stop: Arc<AtomicBool>,
+    p: &AtomicU64,
+    keep: Option<&RunDir>,
+) -> RunRow {
+    if let Some(row) = keep.and_then(|k| k.finished(job)) {
+        p.store(1000, Ordering::Relaxed);
+        return row;
+    }
+    let resumed = keep.and_then(|k| k.checkpoint(job));
     let mut row = RunRow {
         scheme: job.scheme_name.clone(),
         dx: job.scene.dx,
@@ -145,10 +171,23 @@ fn run_one(case: &Case, job: &Job, threads: usize, stop: Arc<AtomicBool>, p: &At
         cost_share: BTreeMap::new(),
         term_share: BTreeMap::new(),
     };
+    let (checkpoint, rec) = match resumed {
+        Some((file, rec)) => (Some(file.checkpoint), rec),
+        None => (None, case.recorder()),
+    };
     let mut tracker = Tracker {
-        rec: case.recorder(),
+        rec,
         t_end: job.scene.t_end,
         progress: p,
+        keep: keep.map(|k| (k, &job.source)),
+    };
+    let opts = sph_solver::RunOptions {
+        stop,
+        checkpoint_every: keep.map(|_| {
+            let s = &job.scene;
+            s.snapshot_interval.unwrap_or(s.output_interval)
+        }),
+        resume: checkpoint.as_ref(),
     };
     let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
         Ok(p) => p,
@@ -158,7 +197,7 @@ fn run_one(case: &Case, job: &Job, threads: usize, stop: Arc<AtomicBool>, p: &At
         }
     };
     let result =
-        pool.install(|| sph_solver::run_scene(&job.scene, &job.scheme, stop, &mut tracker));
+        pool.install(|| sph_solver::run_scene_with(&job.scene, &job.scheme, &opts, &mut tracker));
     p.store(1000, Ordering::Relaxed);
     let r = match result {
         Ok(r) => r,
@@ -203,6 +242,11 @@ fn run_one(case: &Case, job: &Job, threads: usize, stop: Arc<AtomicBool>, p: &At
         }
     }
     row.scores = case.score(&job.scene, &tracker.rec);
+    if let Some(k) = keep.filter(|_| o.status != Status::Interrupted) {
+        if let Err(e) = k.save_row(job, &row) {
+            eprintln!("warning: keeping the row of {}: {e}", job.scheme_name);
+        }
+    }
     row
 }
 
@@ -271,6 +315,25 @@ pub fn run_all(
     stop: Arc<AtomicBool>,
     show_progress: bool,
 ) -> Vec<RunRow> {
+    run_all_kept(case, jobs, parallel, threads, stop, show_progress, None)
+}
+
+/// [`run_all`], keeping each run's checkpoints and finished row in a folder of
+/// `runs` ([`RunDir`]): what is there from an earlier call with the same jobs is
+/// kept (finished runs) or gone on from (interrupted ones).
+pub fn run_all_kept(
+    case: &Case,
+    jobs: &[Job],
+    parallel: usize,
+    threads: usize,
+    stop: Arc<AtomicBool>,
+    show_progress: bool,
+    runs: Option<&std::path::Path>,
+) -> Vec<RunRow> {
+    let dirs: Vec<Option<RunDir>> = jobs
+        .iter()
+        .map(|j| runs.map(|r| RunDir::new(r, j)))
+        .collect();
     let n = jobs.len();
     let progress: Vec<AtomicU64> = (0..n).map(|_| AtomicU64::new(0)).collect();
     let running: Vec<AtomicBool> = (0..n).map(|_| AtomicBool::new(false)).collect();
@@ -302,7 +365,8 @@ pub fn run_all(
                     break;
                 }
                 running[k].store(true, Ordering::Relaxed);
-                let row = run_one(case, &jobs[k], threads, stop.clone(), &progress[k]);
+                let keep = dirs[k].as_ref();
+                let row = run_one(case, &jobs[k], threads, stop.clone(), &progress[k], keep);
                 running[k].store(false, Ordering::Relaxed);
                 if let Ok(mut r) = rows.lock() {
                     r[k] = Some(row);
@@ -360,6 +424,7 @@ mod tests {
             scheme_name: scheme.into(),
             scheme: scheme_spec,
             scene,
+            source: Default::default(),
         }
     }
 

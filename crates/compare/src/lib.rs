@@ -10,9 +10,11 @@ pub mod jobs;
 pub mod plot;
 pub mod references;
 pub mod report;
+pub mod resume;
 pub mod stability;
 pub mod validate;
 
 pub use cases::{Case, Curve, CurvePlot, Scores};
-pub use jobs::{run_all, time_terms, Job, RunRow};
+pub use jobs::{run_all, run_all_kept, time_terms, Job, RunRow};
 pub use report::{pareto, table, write};
+pub use resume::RunDir;

@@ -142,6 +142,7 @@ pub fn grid(sweeps: &[Sweep], base: &[(String, Scene, SchemeSpec)]) -> (Vec<Job>
                         scheme_name: name.clone(),
                         scheme,
                         scene,
+                        source: Default::default(),
                     });
                     jobs.len() - 1
                 });

@@ -9,8 +9,10 @@
 //! * `series.csv`: one row per output time.
 //! * `summary.json`: status `running` while the run goes on, then the resolved
 //!   scheme and the run's figures (replaced atomically).
+//! * `checkpoint.bin`: the run's whole state, to go on from ([`checkpoint`]).
 //! * VTK export of `run.mcap` for ParaView.
 
+pub mod checkpoint;
 mod mcap_out;
 mod point_cloud;
 mod read;
@@ -19,6 +21,7 @@ mod series;
 mod summary;
 mod vtk;
 
+pub use checkpoint::{CheckpointFile, OutputMarks, RunSource};
 pub use mcap_out::RunOutputs;
 pub use point_cloud::{PointCloud, POINT_FIELDS};
 pub use read::{read_run, RunRecording, SnapshotData};

@@ -1,13 +1,14 @@
 //! `run.mcap` and `series.csv` as an [`Observer`] of the time loop.
 
+use crate::checkpoint::{OutputMarks, RunSource, FILE_NAME};
 use crate::point_cloud::{PointCloud, SCHEMA};
 use crate::series::SeriesWriter;
 use sph_core::Dim;
-use sph_solver::{Diagnostics, Observer, Snapshot};
+use sph_solver::{Checkpoint, Diagnostics, Observer, Snapshot};
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::{self, BufWriter};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 fn to_io(e: mcap::McapError) -> io::Error {
@@ -30,19 +31,22 @@ pub struct RunOutputs {
     flushed: Instant,
     /// Log time of simulated time 0, ns ([`RunOutputs::anchor_at`]).
     origin_ns: u64,
+    /// The output folder (where `checkpoint.bin` goes).
+    dir: PathBuf,
+    /// What the run was started from, written into its checkpoints.
+    pub source: Option<RunSource>,
 }
 
-/// Name of the MCAP metadata record that holds the time origin.
-pub const TIME_METADATA: &str = "sph.time";
+/// A new `run.mcap` with the schemas and channels of a run.
+struct McapFile {
+    w: mcap::Writer<BufWriter<File>>,
+    particles: u16,
+    diagnostics: u16,
+}
 
-/// The longest wall time between two closed chunks.
-const FLUSH_EVERY: Duration = Duration::from_secs(1);
-
-impl RunOutputs {
-    /// Creates `dir/run.mcap` and `dir/series.csv` with the given probe columns.
-    pub fn create(dir: &Path, probe_names: &[String]) -> io::Result<Self> {
-        std::fs::create_dir_all(dir)?;
-        let file = BufWriter::new(File::create(dir.join("run.mcap"))?);
+impl McapFile {
+    fn create(path: &Path, probe_names: &[String]) -> io::Result<Self> {
+        let file = BufWriter::new(File::create(path)?);
         let mut w = mcap::WriteOptions::new()
             .compression(Some(mcap::Compression::Zstd))
             // A chunk closes at 1 MiB of messages, at every snapshot and after a
@@ -75,18 +79,96 @@ impl RunOutputs {
             .add_channel(dschema, "/diagnostics", "json", &BTreeMap::new())
             .map_err(to_io)?;
         w.flush().map_err(to_io)?;
-        Ok(RunOutputs {
-            mcap: Some(w),
+        Ok(McapFile {
+            w,
             particles,
             diagnostics,
+        })
+    }
+}
+
+/// Name of the MCAP metadata record that holds the time origin.
+pub const TIME_METADATA: &str = "sph.time";
+
+/// The longest wall time between two closed chunks.
+const FLUSH_EVERY: Duration = Duration::from_secs(1);
+
+impl RunOutputs {
+    /// Creates `dir/run.mcap` and `dir/series.csv` with the given probe columns.
+    pub fn create(dir: &Path, probe_names: &[String]) -> io::Result<Self> {
+        std::fs::create_dir_all(dir)?;
+        let mcap = McapFile::create(&dir.join("run.mcap"), probe_names)?;
+        let series = SeriesWriter::create(&dir.join("series.csv"), probe_names)?;
+        Ok(Self::with(dir, mcap, series))
+    }
+
+    fn with(dir: &Path, mcap: McapFile, series: SeriesWriter) -> Self {
+        RunOutputs {
+            mcap: Some(mcap.w),
+            particles: mcap.particles,
+            diagnostics: mcap.diagnostics,
             seq: 0,
-            series: SeriesWriter::create(&dir.join("series.csv"), probe_names)?,
+            series,
             snapshots: 0,
             on_progress: None,
             history: Vec::new(),
             flushed: Instant::now(),
             origin_ns: 0,
-        })
+            dir: dir.to_path_buf(),
+            source: None,
+        }
+    }
+
+    /// Opens the outputs of a run in `dir` to go on from its checkpoint:
+    /// `series.csv` cut back to the checkpoint's rows, `run.mcap` written again
+    /// with its messages up to the checkpoint (also from a file a kill cut
+    /// short), and the rows read back into [`RunOutputs::history`].
+    pub fn resume(dir: &Path, probe_names: &[String], marks: &OutputMarks) -> io::Result<Self> {
+        let bad = |m: String| io::Error::new(io::ErrorKind::InvalidData, m);
+        let series_path = dir.join("series.csv");
+        let series = SeriesWriter::resume(&series_path, marks.series_bytes)?;
+        let history = crate::series::read_rows(&series_path, probe_names.len())?;
+        let path = dir.join("run.mcap");
+        let bytes = std::fs::read(&path)?;
+        let metadata = crate::read::metadata(&bytes);
+        let kept: Vec<mcap::Message> = mcap::MessageStream::new_with_options(
+            &bytes,
+            mcap::read::Options::IgnoreEndMagic.into(),
+        )
+        .map_err(|e| bad(format!("{}: {e}", path.display())))?
+        .map_while(Result::ok)
+        .take(marks.mcap_messages as usize)
+        .collect();
+        if kept.len() < marks.mcap_messages as usize {
+            return Err(bad(format!(
+                "{}: {} messages, the checkpoint counts {}",
+                path.display(),
+                kept.len(),
+                marks.mcap_messages
+            )));
+        }
+        let tmp = dir.join("run.mcap.resumed");
+        let mcap = McapFile::create(&tmp, probe_names)?;
+        let mut out = Self::with(dir, mcap, series);
+        out.history = history;
+        if let Some(m) = metadata.iter().find(|m| m.name == TIME_METADATA) {
+            out.anchor_at(crate::read::origin_of(std::slice::from_ref(m)))?;
+        }
+        for m in &kept {
+            let ch = if m.channel.topic == "/particles" {
+                out.snapshots += 1;
+                out.particles
+            } else {
+                out.diagnostics
+            };
+            out.seq = m.sequence;
+            out.write_at(ch, m.log_time, &m.data)?;
+        }
+        out.mcap
+            .as_mut()
+            .map_or(Ok(()), |w| w.flush().map_err(to_io))?;
+        std::fs::rename(&tmp, &path)?;
+        Ok(out)
     }
 
     /// Puts simulated time 0 at the log time `origin_ns` (nanoseconds since the
@@ -116,11 +198,15 @@ impl RunOutputs {
     }
 
     fn write(&mut self, channel: u16, t: f64, data: &[u8]) -> io::Result<()> {
+        let ns = self.origin_ns + (t.max(0.0) * 1e9).round() as u64;
+        self.write_at(channel, ns, data)
+    }
+
+    fn write_at(&mut self, channel: u16, ns: u64, data: &[u8]) -> io::Result<()> {
         let w = self
             .mcap
             .as_mut()
             .ok_or_else(|| io::Error::other("run.mcap already finished"))?;
-        let ns = self.origin_ns + (t.max(0.0) * 1e9).round() as u64;
         w.write_to_known_channel(
             &mcap::records::MessageHeader {
                 channel_id: channel,
@@ -138,6 +224,22 @@ impl RunOutputs {
             self.flushed = Instant::now();
         }
         Ok(())
+    }
+
+    /// Writes `checkpoint.bin` with the outputs' marks, after closing the MCAP
+    /// chunk so that every message it counts is on disk.
+    fn write_checkpoint(&mut self, ck: &Checkpoint) -> io::Result<()> {
+        if let Some(w) = self.mcap.as_mut() {
+            w.flush().map_err(to_io)?;
+            self.flushed = Instant::now();
+        }
+        let marks = OutputMarks {
+            series_bytes: self.series.bytes()?,
+            mcap_messages: self.seq,
+            snapshots: self.snapshots,
+        };
+        let source = self.source.clone().unwrap_or_default();
+        crate::checkpoint::write(&self.dir.join(FILE_NAME), ck, &source, &marks)
     }
 
     /// Writes the MCAP summary and closes the files.
@@ -185,5 +287,9 @@ impl<D: Dim> Observer<D> for RunOutputs {
         if let Some(f) = self.on_progress.as_mut() {
             f(t, steps);
         }
+    }
+
+    fn checkpoint(&mut self, ck: &Checkpoint) -> io::Result<()> {
+        self.write_checkpoint(ck)
     }
 }

@@ -80,6 +80,14 @@ pub struct Summary {
     /// for scenes without gravity or pressure probes.
     #[serde(skip_serializing_if = "std::collections::BTreeMap::is_empty")]
     pub pressure_noise: std::collections::BTreeMap<String, f64>,
+    /// Checkpoints written by this part of the run (`checkpoint.bin`).
+    pub checkpoints: usize,
+    /// The wall-clock seconds they took (included in `wall_seconds`).
+    pub checkpoint_seconds: f64,
+    /// The simulated time of the checkpoint this part of the run went on from
+    /// (`sph run --restart`); absent for a run from the start.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub restarted_from: Option<f64>,
 }
 
 impl Summary {
@@ -124,6 +132,9 @@ impl Summary {
             },
             threads,
             pressure_noise: Default::default(),
+            checkpoints: o.checkpoints.0,
+            checkpoint_seconds: o.checkpoints.1,
+            restarted_from: None,
         }
     }
 }

@@ -174,17 +174,20 @@ pub(crate) struct Bins {
     pub(crate) cell_of: Vec<u32>,
 }
 
-/// The positions at the last build and what the checks since found.
-#[derive(Clone, Debug, Default)]
-struct Motion<D: Dim> {
+/// The positions at the last build and what the checks since found: all that
+/// decides when the list is rebuilt ([`CellList::motion`] and
+/// [`CellList::restore_motion`] carry it through a checkpoint).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Motion<D: Dim> {
     /// Positions at the last build.
-    x_ref: Vec<D::V>,
-    builds: usize,
+    pub x_ref: Vec<D::V>,
+    /// Builds so far.
+    pub builds: usize,
     /// Largest displacement since the build at the last [`CellList::check_rebuild`].
-    disp_last: f64,
+    pub disp_last: f64,
     /// A check predicted that the list expires before the next one
     /// ([`CellList::rebuild_ahead`]).
-    ahead: bool,
+    pub ahead: bool,
 }
 
 /// The Verlet list: the neighbours of particle i within radius + skin are
@@ -281,6 +284,29 @@ impl<D: Dim> CellList<D> {
     /// Number of builds so far.
     pub fn builds(&self) -> usize {
         self.motion.builds
+    }
+
+    /// The positions of the last build and what the checks since found.
+    pub fn motion(&self) -> &Motion<D> {
+        &self.motion
+    }
+
+    /// Puts back a [`CellList::motion`] taken earlier (after a build from its
+    /// `x_ref`, so that the list and the rebuild decisions go on as they would
+    /// have).
+    pub fn restore_motion(&mut self, m: Motion<D>) {
+        self.motion = m;
+    }
+
+    /// Whether the last build left the particles where they were (the order is
+    /// the identity): true for a build from the positions the particles were
+    /// last sorted by.
+    pub fn order_is_identity(&self) -> bool {
+        self.bins
+            .order
+            .iter()
+            .enumerate()
+            .all(|(k, &o)| o as usize == k)
     }
 
     /// Cell-sorted particle order of the last build (new index k holds particle `order()[k]`).

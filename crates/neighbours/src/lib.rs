@@ -19,5 +19,5 @@ mod plan;
 mod verlet;
 
 pub use clock::ScatterTimes;
-pub use grid::{BuildError, CellList, Grid};
+pub use grid::{BuildError, CellList, Grid, Motion};
 pub use pass::ScatterSummary;

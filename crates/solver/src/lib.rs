@@ -11,6 +11,7 @@
 //!   from scratch (see `examples/`).
 
 mod assemble;
+pub mod checkpoint;
 mod flow_bound;
 mod fused;
 pub mod lost;
@@ -25,6 +26,7 @@ pub mod setup;
 pub mod simulation;
 pub mod slots;
 
+pub use checkpoint::{Checkpoint, CheckpointMeta, Column, Progress, StepFlags};
 pub use lost::Lost;
 pub use probes::{hydrostatic_scales, wall_force, Diagnostics, HydrostaticScales, ProbeSet};
 pub use recorder::{FluidFields, Recorder, RestFigures};
@@ -152,6 +154,7 @@ pub fn run_settings<D: Dim>(
         dx: scene.dx,
         density_filter: scheme.density_filter,
         stop,
+        checkpoint_every: None,
     }
 }
 
@@ -204,6 +207,19 @@ pub struct RunReport {
     pub neighbour_builds: usize,
 }
 
+/// How a scene runs besides its scene and scheme.
+#[derive(Clone, Debug, Default)]
+pub struct RunOptions<'a> {
+    /// Set from another thread to stop the run cleanly.
+    pub stop: Arc<AtomicBool>,
+    /// Simulated seconds between the checkpoints given to the observer
+    /// ([`Observer::checkpoint`]), which also gets one at every clean stop.
+    pub checkpoint_every: Option<f64>,
+    /// The checkpoint to go on from (of a run of the same scene and scheme; the
+    /// scene's `t_end` may be later than the original's).
+    pub resume: Option<&'a Checkpoint>,
+}
+
 /// Runs a validated scene with a scheme, dispatching on dimension and kernel.
 /// Any `Observer<D2> + Observer<D3>` is passed as `&mut obs` (a [`SceneObserver`]).
 pub fn run_scene(
@@ -212,11 +228,25 @@ pub fn run_scene(
     stop: Arc<AtomicBool>,
     obs: &mut dyn SceneObserver,
 ) -> Result<RunReport, String> {
+    let opts = RunOptions {
+        stop,
+        ..Default::default()
+    };
+    run_scene_with(scene, scheme, &opts, obs)
+}
+
+/// [`run_scene`] with checkpoints, or from one.
+pub fn run_scene_with(
+    scene: &Scene,
+    scheme: &SchemeSpec,
+    opts: &RunOptions<'_>,
+    obs: &mut dyn SceneObserver,
+) -> Result<RunReport, String> {
     let mut report = dispatch!(
         scene,
         scheme,
         run_with,
-        (scene, scheme, stop, obs),
+        (scene, scheme, opts, obs),
         dyn SceneObserver
     )?;
     // An instability with a time-step coefficient past its documented bound
@@ -284,10 +314,15 @@ pub fn resolve<D: Dim, K: Kernel, T: Shaped<D>>(
 fn run_with<D: Dim, K: Kernel, O: Observer<D> + ?Sized>(
     scene: &Scene,
     scheme: &SchemeSpec,
-    stop: Arc<AtomicBool>,
+    opts: &RunOptions<'_>,
     obs: &mut O,
 ) -> Result<RunReport, String> {
-    run::preset::<D, K>(scene, scheme, stop)?.run(obs)
+    let mut run = run::preset::<D, K>(scene, scheme, opts.stop.clone())?;
+    run.settings.checkpoint_every = opts.checkpoint_every;
+    if let Some(ck) = opts.resume {
+        run.resume(ck)?;
+    }
+    run.run(obs)
 }
 
 /// The preset run of a scene behind a trait object, dispatched on the scene's

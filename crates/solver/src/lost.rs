@@ -53,7 +53,7 @@ pub const MAX_LOST_FRACTION: f64 = 0.01;
 pub const EXIT_LINE_REACH: f64 = 0.75;
 
 /// What the lost particles took out of the run, cumulative.
-#[derive(Copy, Clone, Debug, Default, PartialEq, serde::Serialize)]
+#[derive(Copy, Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Lost {
     /// Fluid particles taken out.
     pub particles: usize,

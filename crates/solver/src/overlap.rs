@@ -13,13 +13,48 @@ use sph_core::{Dim, Kind, Vector};
 use sph_neighbours::{CellList, Grid};
 use sph_scene::{Scene, SchemeSpec, Wall};
 
+/// The first (fluid block, wall) pair that overlaps.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Overlap {
+    /// Index of the block in the scene's `blocks`.
+    pub block: usize,
+    /// Index of the wall in the scene's `walls`.
+    pub wall: usize,
+    /// What is wrong, naming both.
+    pub message: String,
+}
+
+impl std::fmt::Display for Overlap {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+/// Generates the particles of `scene` with `scheme` and checks them (what a
+/// reader of scene files calls to report the block's position in the file).
+pub fn check_scene(scene: &Scene, scheme: &SchemeSpec) -> Result<(), Overlap> {
+    match scene.dimension {
+        2 => check(
+            scene,
+            scheme,
+            &crate::setup::particles::<sph_core::D2>(scene, scheme),
+        ),
+        3 => check(
+            scene,
+            scheme,
+            &crate::setup::particles::<sph_core::D3>(scene, scheme),
+        ),
+        _ => Ok(()),
+    }
+}
+
 /// Checks the generated particles `set` of `scene` with `scheme` (which sets the
 /// wall layers); `Err` names the first overlapping (block, wall) pair.
 pub fn check<D: Dim>(
     scene: &Scene,
     scheme: &SchemeSpec,
     set: &ParticleSet<D>,
-) -> Result<(), String> {
+) -> Result<(), Overlap> {
     let dx = scene.dx;
     let layers = crate::setup::layers(scene, scheme);
     // Wall particles within Δx/2 of a fluid particle, through the project's cell
@@ -81,9 +116,13 @@ pub fn check<D: Dim>(
         Wall::Block { .. } => "Block",
         Wall::Disc { .. } => "Disc",
     };
-    Err(format!(
-        "blocks[{block}] overlaps walls[{wall}] ({}): {n} fluid particles lie inside the wall or within Δx/2 of its particles (the first at [{}]); keep the fluid inside the wall's inner faces",
-        kind(&scene.walls[wall]),
-        at.join(", ")
-    ))
+    Err(Overlap {
+        block,
+        wall,
+        message: format!(
+            "blocks[{block}] overlaps walls[{wall}] ({}): {n} fluid particles lie inside the wall or within Δx/2 of its particles (the first at [{}]); keep the fluid inside the wall's inner faces",
+            kind(&scene.walls[wall]),
+            at.join(", ")
+        ),
+    })
 }

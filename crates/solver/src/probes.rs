@@ -90,7 +90,7 @@ impl<D: Dim> ProbeSet<D> {
 }
 
 /// A row of `series.csv` / a `/diagnostics` message.
-#[derive(Clone, Debug, serde::Serialize)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Diagnostics {
     /// Simulated time.
     pub time: f64,

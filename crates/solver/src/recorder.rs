@@ -5,8 +5,9 @@ use crate::probes::{Diagnostics, HydrostaticScales};
 use crate::runner::{Observer, Snapshot};
 use sph_core::Dim;
 
-/// Keeps every diagnostics row and the fluid fields of the latest snapshot.
-#[derive(Clone, Debug, Default)]
+/// Keeps every diagnostics row and the fluid fields of the latest snapshot
+/// (serialisable, so that a checkpointed run can keep its recording).
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct Recorder {
     /// The rows, in time order.
     pub rows: Vec<Diagnostics>,
@@ -20,7 +21,7 @@ pub struct Recorder {
 
 /// Positions, velocities and pressures of the fluid particles at one time (x, y, z
 /// order; unused axes zero).
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct FluidFields {
     /// Simulated time.
     pub t: f64,

@@ -28,6 +28,8 @@ pub struct Run<D: Dim, K: Kernel, T: Shaped<D>, I: Integrator<D>> {
     pub resolved: ResolvedScheme,
     /// Steps taken through [`Run::step`].
     pub steps: usize,
+    /// The progress of the time loop to go on from ([`Run::resume`]).
+    resumed: Option<crate::Progress>,
 }
 
 impl<D: Dim, K: Kernel, T: Shaped<D>, I: Integrator<D>> Run<D, K, T, I> {
@@ -52,7 +54,7 @@ impl<D: Dim, K: Kernel, T: Shaped<D>, I: Integrator<D>> Run<D, K, T, I> {
         if set.fluid_count() == 0 {
             return Err("the scene generates no fluid particle".into());
         }
-        crate::overlap::check(scene, scheme, &set)?;
+        crate::overlap::check(scene, scheme, &set).map_err(|o| o.message)?;
         let kernel = K::new(smoothing_length(scene), D::N);
         let sim = Simulation::new(set, kernel, terms, sim_config::<D>(scene, scheme))
             .map_err(|e| format!("domain: {e}"))?;
@@ -65,7 +67,36 @@ impl<D: Dim, K: Kernel, T: Shaped<D>, I: Integrator<D>> Run<D, K, T, I> {
             probes: ProbeSet::from_scene(scene),
             resolved,
             steps: 0,
+            resumed: None,
         })
+    }
+
+    /// Puts the simulation in the state of `ck` (a checkpoint of a run of the
+    /// same scene and scheme), from which [`Run::run`] goes on.
+    pub fn resume(&mut self, ck: &crate::Checkpoint) -> Result<(), String> {
+        let m = &ck.meta;
+        if m.dimension != D::N || m.kernel != K::NAME {
+            return Err(format!(
+                "the checkpoint is of a {}D run with the {} kernel, not {}D with {}",
+                m.dimension,
+                m.kernel,
+                D::N,
+                K::NAME
+            ));
+        }
+        self.sim
+            .resume(&m.step, &ck.columns)
+            .map_err(|e| format!("checkpoint: {e}"))?;
+        if self.sim.len() != m.particles {
+            return Err(format!(
+                "checkpoint: {} particles, its header says {}",
+                self.sim.len(),
+                m.particles
+            ));
+        }
+        self.steps = m.progress.steps;
+        self.resumed = Some(m.progress.clone());
+        Ok(())
     }
 
     /// Evaluates the rates of the current state if they are stale (the first
@@ -94,17 +125,19 @@ impl<D: Dim, K: Kernel, T: Shaped<D>, I: Integrator<D>> Run<D, K, T, I> {
     /// Runs to the scene's end time with outputs, checks and clean stops
     /// ([`runner::run`]), and reports.
     pub fn run<O: Observer<D> + ?Sized>(&mut self, obs: &mut O) -> Result<RunReport, String> {
+        let progress = match self.resumed.take() {
+            Some(p) => p,
+            None => runner::start_progress(&self.sim),
+        };
         // At the start: lost particles leave during the run.
-        let particles = (
-            self.sim.len(),
-            self.sim.kind.iter().filter(|k| **k == Kind::Fluid).count(),
-        );
-        let outcome: Outcome = runner::run(
+        let particles = (self.sim.len() + progress.lost.particles, progress.fluid0);
+        let outcome: Outcome = runner::run_from(
             &mut self.sim,
             &mut self.integrator,
             &self.probes,
             &self.settings,
             obs,
+            progress,
         )
         .map_err(|e| format!("output: {e}"))?;
         Ok(RunReport {

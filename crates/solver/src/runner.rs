@@ -1,6 +1,7 @@
 //! The time loop: adaptive time step, output schedule, instability detection and
 //! clean stops on interruption.
 
+use crate::checkpoint::{Checkpoint, CheckpointMeta, Progress};
 use crate::lost::Lost;
 use crate::probes::{diagnostics, particle_energy, Diagnostics, ProbeSet};
 use crate::simulation::Simulation;
@@ -46,6 +47,12 @@ pub trait Observer<D: Dim> {
     fn snapshot(&mut self, t: f64, s: &Snapshot<'_, D>) -> std::io::Result<()>;
     /// Progress: current time (called every few steps).
     fn progress(&mut self, _t: f64, _steps: usize) {}
+    /// The run's whole state, when [`RunSettings::checkpoint_every`] is set: at
+    /// every interval and at a clean stop (see [`run_from`]). The default keeps
+    /// nothing.
+    fn checkpoint(&mut self, _ck: &Checkpoint) -> std::io::Result<()> {
+        Ok(())
+    }
 }
 
 /// An observer of runs in two and three dimensions, taken by [`crate::run_scene`]
@@ -102,6 +109,9 @@ pub struct RunSettings {
     pub density_filter: Option<sph_diffusion::DensityFilter>,
     /// Set from another thread to stop the run cleanly.
     pub stop: Arc<AtomicBool>,
+    /// Simulated seconds between checkpoints given to the observer
+    /// ([`Observer::checkpoint`]), and one at every clean stop; `None`: none.
+    pub checkpoint_every: Option<f64>,
 }
 
 /// The result of a run.
@@ -123,6 +133,9 @@ pub struct Outcome {
     pub lost: Lost,
     /// Smallest and largest step used.
     pub dt_range: (f64, f64),
+    /// Checkpoints taken in this part of the run, and the wall-clock seconds
+    /// they took (the state's copy and the observer's write).
+    pub checkpoints: (usize, f64),
 }
 
 impl Outcome {
@@ -346,52 +359,106 @@ pub fn run<D: Dim, K: Kernel, T: Shaped<D>, I: Integrator<D>, O: Observer<D> + ?
     settings: &RunSettings,
     obs: &mut O,
 ) -> std::io::Result<Outcome> {
+    let progress = start_progress(sim);
+    run_from(sim, integrator, probes, settings, obs, progress)
+}
+
+/// The progress of a run that starts at the simulation's current time.
+pub fn start_progress<D: Dim, K: Kernel, T: Shaped<D>>(sim: &Simulation<D, K, T>) -> Progress {
+    Progress {
+        steps: 0,
+        next_output: sim.time(),
+        next_snapshot: sim.time(),
+        next_checkpoint: sim.time(),
+        last_dt: 0.0,
+        dt_range: (f64::INFINITY, 0.0),
+        mass0: total_mass(sim),
+        fluid0: sim.kind.iter().filter(|k| **k == Kind::Fluid).count(),
+        lost: Lost::default(),
+        wall_seconds: 0.0,
+    }
+}
+
+/// Runs `sim` to `settings.t_end` from `pr`, the progress of a run so far (a
+/// fresh one's from [`start_progress`], a restarted one's from its
+/// [`Checkpoint`]). With `settings.checkpoint_every`, the observer receives a
+/// checkpoint at the first step end at or after every multiple of the interval
+/// and at every clean stop (the end, an interruption); taking one changes
+/// nothing in the run.
+pub fn run_from<D: Dim, K: Kernel, T: Shaped<D>, I: Integrator<D>, O: Observer<D> + ?Sized>(
+    sim: &mut Simulation<D, K, T>,
+    integrator: &mut I,
+    probes: &ProbeSet<D>,
+    settings: &RunSettings,
+    obs: &mut O,
+    mut pr: Progress,
+) -> std::io::Result<Outcome> {
     let start = Instant::now();
-    let mass0 = total_mass(sim);
-    let fluid0 = sim.kind.iter().filter(|k| **k == Kind::Fluid).count();
-    let mut lost = Lost::default();
-    let mut steps = 0usize;
-    let mut dt_range = (f64::INFINITY, 0.0f64);
-    let mut next_out = sim.time();
-    let mut next_snap = sim.time();
-    let mut last_dt = 0.0;
     let eps = 1e-12 * settings.t_end;
-    if !sim.rates_valid() {
+    // A run that goes on from a checkpoint has the rates of its last step (the
+    // time-step bound reads them as they are).
+    if pr.steps == 0 && !sim.rates_valid() {
         sim.evaluate(sph_core::EvalMode::Combined);
     }
+    let t_first = sim.time();
+    let mut checkpoints = (0, 0.0);
     let mut status = Status::Ok;
     let mut reason = None;
     loop {
         let t = sim.time();
-        if t >= next_out - eps {
-            obs.diagnostics(&diagnostics(sim, probes, last_dt, &lost))?;
-            next_out += settings.output_interval;
+        if t >= pr.next_output - eps {
+            obs.diagnostics(&diagnostics(sim, probes, pr.last_dt, &pr.lost))?;
+            pr.next_output += settings.output_interval;
         }
-        if t >= next_snap - eps {
+        if t >= pr.next_snapshot - eps {
             obs.snapshot(t, &snapshot(sim))?;
-            next_snap += settings.snapshot_interval;
+            pr.next_snapshot += settings.snapshot_interval;
         }
-        if t >= settings.t_end - eps {
+        let end = t >= settings.t_end - eps;
+        let stop = !end && settings.stop.load(Ordering::Relaxed);
+        if let Some(every) = settings.checkpoint_every {
+            let due = t >= pr.next_checkpoint - eps;
+            while t >= pr.next_checkpoint - eps {
+                pr.next_checkpoint += every;
+            }
+            // Not at the start of a run: that state is the one it started from.
+            if (due || end || stop) && t > t_first {
+                let t0 = Instant::now();
+                let wall = pr.wall_seconds + start.elapsed().as_secs_f64();
+                obs.checkpoint(&checkpoint(sim, &pr, wall))?;
+                checkpoints.0 += 1;
+                checkpoints.1 += t0.elapsed().as_secs_f64();
+            }
+        }
+        if end {
             break;
         }
-        if settings.stop.load(Ordering::Relaxed) {
+        if stop {
             status = Status::Interrupted;
             reason = Some(format!("interrupted at t = {t:.6}"));
-            obs.diagnostics(&diagnostics(sim, probes, last_dt, &lost))?;
+            obs.diagnostics(&diagnostics(sim, probes, pr.last_dt, &pr.lost))?;
             obs.snapshot(t, &snapshot(sim))?;
             break;
         }
         sim.begin_step();
-        let target = next_out.min(next_snap).min(settings.t_end);
+        // The next output time, or the end; an end within round-off of an
+        // output time lands on the output time, as a longer run does there (a
+        // run to t_end and its restart then take the steps of one run through).
+        let out = pr.next_output.min(pr.next_snapshot);
+        let target = if out <= settings.t_end + eps {
+            out
+        } else {
+            settings.t_end
+        };
         let dt = landing(t, time_step(sim, settings), target, eps);
         sim.set_step(dt);
         integrator.step(sim, dt);
-        steps += 1;
-        last_dt = dt;
-        dt_range = (dt_range.0.min(dt), dt_range.1.max(dt));
-        let (failure, gone, spray) = inspect(sim, settings, &lost, fluid0);
+        pr.steps += 1;
+        pr.last_dt = dt;
+        pr.dt_range = (pr.dt_range.0.min(dt), pr.dt_range.1.max(dt));
+        let (failure, gone, spray) = inspect(sim, settings, &pr.lost, pr.fluid0);
         if !gone.is_empty() {
-            remove_lost(sim, probes, &mut lost, &gone, spray);
+            remove_lost(sim, probes, &mut pr.lost, &gone, spray);
         }
         if let Some((i, what)) = failure {
             status = Status::Unstable;
@@ -406,21 +473,49 @@ pub fn run<D: Dim, K: Kernel, T: Shaped<D>, I: Integrator<D>, O: Observer<D> + ?
             obs.snapshot(t, &snapshot(sim))?;
             break;
         }
-        after_step(sim, settings, steps);
-        if steps.is_multiple_of(16) {
-            obs.progress(sim.time(), steps);
+        after_step(sim, settings, pr.steps);
+        if pr.steps.is_multiple_of(16) {
+            obs.progress(sim.time(), pr.steps);
         }
     }
     Ok(Outcome {
         status,
         reason,
-        steps,
+        steps: pr.steps,
         t: sim.time(),
-        wall_seconds: start.elapsed().as_secs_f64(),
-        mass: (mass0, total_mass(sim)),
-        lost,
-        dt_range: if steps == 0 { (0.0, 0.0) } else { dt_range },
+        wall_seconds: pr.wall_seconds + start.elapsed().as_secs_f64(),
+        mass: (pr.mass0, total_mass(sim)),
+        lost: pr.lost,
+        dt_range: if pr.steps == 0 {
+            (0.0, 0.0)
+        } else {
+            pr.dt_range
+        },
+        checkpoints,
     })
+}
+
+/// The checkpoint of `sim` with the time loop's progress `pr` (`wall`: the
+/// wall-clock seconds of the loop so far).
+fn checkpoint<D: Dim, K: Kernel, T: Shaped<D>>(
+    sim: &Simulation<D, K, T>,
+    pr: &Progress,
+    wall: f64,
+) -> Checkpoint {
+    let (step, columns) = sim.checkpoint();
+    Checkpoint {
+        meta: CheckpointMeta {
+            dimension: D::N,
+            kernel: K::NAME.to_string(),
+            particles: sim.len(),
+            step,
+            progress: Progress {
+                wall_seconds: wall,
+                ..pr.clone()
+            },
+        },
+        columns,
+    }
 }
 
 /// What runs between steps: the density re-initialisation every N steps.

@@ -12,6 +12,7 @@ use sph_shifting::{DeltaPlus, DeltaPlusParams, FreeSurfaceDetection};
 use sph_terms::{AdamiWall, WallState};
 use std::time::{Duration, Instant};
 
+mod checkpoint;
 mod prepasses;
 mod rates;
 mod system;

@@ -54,7 +54,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// A curve of one run, in the case's plotted units.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Curve {
     /// What it is (`front`, `P1`, `kinetic_energy`).
     pub name: String,
@@ -63,7 +63,7 @@ pub struct Curve {
 }
 
 /// What one run scored.
-#[derive(Clone, Debug, Default, Serialize)]
+#[derive(Clone, Debug, Default, Serialize, serde::Deserialize)]
 pub struct Scores {
     /// Accuracy figures of the case, by name.
     pub metrics: BTreeMap<String, f64>,
