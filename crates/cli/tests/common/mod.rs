@@ -36,7 +36,10 @@ pub fn summary(dir: &Path) -> serde_json::Value {
 pub fn python_with(name: &str, packages: &[&str]) -> PathBuf {
     let venv = std::env::temp_dir().join(format!("sph-test-python-{name}"));
     let python = venv.join("bin/python");
-    if !python.is_file() {
+    // Written once the packages are in: a folder left by an interrupted
+    // install is made again.
+    let installed = venv.join("sph-test-installed");
+    if !installed.is_file() {
         let st = Command::new("python3")
             .arg("-m")
             .arg("venv")
@@ -49,6 +52,7 @@ pub fn python_with(name: &str, packages: &[&str]) -> PathBuf {
             .status()
             .unwrap();
         assert!(st.success(), "pip install {packages:?}");
+        std::fs::write(&installed, packages.join("\n")).unwrap();
     }
     python
 }
