@@ -101,28 +101,32 @@ fn a_restarted_run_writes_what_a_run_through_writes() {
     }
 }
 
-/// Starts a run to t = 0.3 into `out` and sends it `signal` once it has written
+/// A molteni dam break at dx = 0.05 to t = 1 with a checkpoint every 0.02 s;
+/// the output folder follows.
+fn long_run() -> Command {
+    let mut c = sph();
+    c.args([
+        "run",
+        "validation/dambreak/scene.ron",
+        "--scheme",
+        "molteni",
+    ])
+    .args(["--set", "dx=0.05", "--set", "output_interval=0.01"])
+    .args([
+        "--t-end",
+        "1.0",
+        "--quiet",
+        "--checkpoint-every",
+        "0.02",
+        "--out",
+    ]);
+    c
+}
+
+/// Starts [`long_run`] into `out` and sends it `signal` once it has written
 /// a checkpoint and run on for a while.
 fn stopped_run(out: &Path, signal: &str) {
-    let mut child = sph()
-        .args([
-            "run",
-            "validation/dambreak/scene.ron",
-            "--scheme",
-            "molteni",
-        ])
-        .args(["--set", "dx=0.05", "--set", "output_interval=0.01"])
-        .args([
-            "--t-end",
-            "1.0",
-            "--quiet",
-            "--checkpoint-every",
-            "0.02",
-            "--out",
-        ])
-        .arg(out)
-        .spawn()
-        .unwrap();
+    let mut child = long_run().arg(out).spawn().unwrap();
     let start = Instant::now();
     while !out.join("checkpoint.bin").exists() && start.elapsed() < Duration::from_secs(120) {
         std::thread::sleep(Duration::from_millis(50));
@@ -139,25 +143,7 @@ fn stopped_run(out: &Path, signal: &str) {
 #[test]
 fn a_run_stopped_by_sigterm_or_killed_goes_on_from_its_checkpoint() {
     let through = tmp("through");
-    let o = sph()
-        .args([
-            "run",
-            "validation/dambreak/scene.ron",
-            "--scheme",
-            "molteni",
-        ])
-        .args(["--set", "dx=0.05", "--set", "output_interval=0.01"])
-        .args([
-            "--t-end",
-            "1.0",
-            "--quiet",
-            "--checkpoint-every",
-            "0.02",
-            "--out",
-        ])
-        .arg(&through)
-        .output()
-        .unwrap();
+    let o = long_run().arg(&through).output().unwrap();
     ok(&o);
     for signal in ["TERM", "KILL"] {
         let out = tmp(&format!("stopped-{signal}"));
