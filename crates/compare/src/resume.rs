@@ -12,6 +12,7 @@ use crate::jobs::{Job, RunRow};
 use serde::{Deserialize, Serialize};
 use sph_io::{CheckpointFile, OutputMarks, RunSource};
 use sph_solver::{Checkpoint, Recorder};
+use std::borrow::Cow;
 use std::path::{Path, PathBuf};
 
 /// The folder of one run of a comparison.
@@ -20,18 +21,20 @@ pub struct RunDir {
     dir: PathBuf,
 }
 
+/// `row.json` (borrowed when written, owned when read back).
 #[derive(Serialize, Deserialize)]
-struct SavedRow {
-    source: RunSource,
-    row: RunRow,
-    curves: Vec<Curve>,
+struct SavedRow<'a> {
+    source: Cow<'a, RunSource>,
+    row: Cow<'a, RunRow>,
+    curves: Cow<'a, [Curve]>,
 }
 
+/// `recording.json` (borrowed when written, owned when read back).
 #[derive(Serialize, Deserialize)]
-struct SavedRecording {
+struct SavedRecording<'a> {
     /// The simulated time of the checkpoint it belongs to.
     t: f64,
-    recording: Recorder,
+    recording: Cow<'a, Recorder>,
 }
 
 const ROW: &str = "row.json";
@@ -59,9 +62,9 @@ impl RunDir {
     pub fn finished(&self, job: &Job) -> Option<RunRow> {
         let text = std::fs::read_to_string(self.dir.join(ROW)).ok()?;
         let saved: SavedRow = serde_json::from_str(&text).ok()?;
-        (saved.source == job.source).then(|| {
-            let mut row = saved.row;
-            row.scores.curves = saved.curves;
+        (*saved.source == job.source).then(|| {
+            let mut row = saved.row.into_owned();
+            row.scores.curves = saved.curves.into_owned();
             row
         })
     }
@@ -73,7 +76,7 @@ impl RunDir {
         let text = std::fs::read_to_string(self.dir.join(RECORDING)).ok()?;
         let rec: SavedRecording = serde_json::from_str(&text).ok()?;
         (file.source == job.source && rec.t == file.checkpoint.time())
-            .then_some((file, rec.recording))
+            .then(|| (file, rec.recording.into_owned()))
     }
 
     /// Writes the checkpoint of a run and its recording up to it.
@@ -86,7 +89,7 @@ impl RunDir {
         std::fs::create_dir_all(&self.dir)?;
         let saved = SavedRecording {
             t: ck.time(),
-            recording: rec.clone(),
+            recording: Cow::Borrowed(rec),
         };
         sph_io::write_json_atomic(&self.dir.join(RECORDING), &saved)?;
         let marks = OutputMarks::default();
@@ -102,9 +105,9 @@ impl RunDir {
     pub fn save_row(&self, job: &Job, row: &RunRow) -> std::io::Result<()> {
         std::fs::create_dir_all(&self.dir)?;
         let saved = SavedRow {
-            source: job.source.clone(),
-            row: row.clone(),
-            curves: row.scores.curves.clone(),
+            source: Cow::Borrowed(&job.source),
+            row: Cow::Borrowed(row),
+            curves: Cow::Borrowed(&row.scores.curves),
         };
         sph_io::write_json_atomic(&self.dir.join(ROW), &saved)?;
         for f in [sph_io::checkpoint::FILE_NAME, RECORDING] {
