@@ -129,11 +129,11 @@ fn open_outputs(
     threads: usize,
     resume: Option<&sph_io::OutputMarks>,
 ) -> Result<sph_io::RunOutputs, String> {
-    let probe_names: Vec<String> = scene.probes.iter().map(|p| p.name().to_string()).collect();
+    let layout = sph_io::ProbeLayout::of(scene);
     let mut outputs = match resume {
-        None => sph_io::RunOutputs::create(out, &probe_names)
+        None => sph_io::RunOutputs::create(out, &layout)
             .map_err(|e| format!("cannot write to {}: {e}", out.display()))?,
-        Some(marks) => sph_io::RunOutputs::resume(out, &probe_names, marks)
+        Some(marks) => sph_io::RunOutputs::resume(out, &layout, marks)
             .map_err(|e| format!("cannot go on with the outputs in {}: {e}", out.display()))?,
     };
     if a.mcap_time_origin == TimeOrigin::WallClock && resume.is_none() {
@@ -339,6 +339,7 @@ pub fn run(a: RunArgs) -> ExitCode {
     let mut summary = sph_io::Summary::new(&scene.name, scene.dimension, &report, threads);
     summary.pressure_noise = sph_solver::metrics::pressure_noise(&scene, &outputs.history);
     summary.restarted_from = resume.as_ref().map(|f| f.checkpoint.time());
+    summary.probes = sph_io::probe_index(&scene);
     if let Err(e) = sph_io::write_json_atomic(&out.join("summary.json"), &summary) {
         return crate::common::fail(format!("writing summary.json: {e}"));
     }

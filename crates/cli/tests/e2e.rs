@@ -125,6 +125,89 @@ fn dambreak_runs_and_its_outputs_read_back() {
 }
 
 #[test]
+fn point_line_and_gauge_probes_are_written_and_listed_in_the_summary() {
+    let out = tmp("probes");
+    let st = sph()
+        .args(["run", "validation/dambreak/scene.ron", "--t-end", "0.1"])
+        .args(["--set", "dx=0.05", "--quiet", "--set"])
+        .arg(
+            "probes=[Gauge(name: \"eta\", from: [0.5, 0.0], to: [0.5, 3.0]), \
+             Point(name: \"rho_c\", at: [0.5, 0.5], field: Density), \
+             Line(name: \"column\", from: [0.5, 0.0], to: [0.5, 2.0], points: 5, fields: [Pressure, Uy])]",
+        )
+        .arg("--out")
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let series = std::fs::read_to_string(out.join("series.csv")).unwrap();
+    let mut lines = series.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "time,dt,kinetic_energy,potential_energy,mass,eta,rho_c,lost_particles,lost_mass,lost_energy"
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    let file = std::fs::read_to_string(out.join("probes/column.csv")).unwrap();
+    let mut lines = file.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "time,p_0,p_1,p_2,p_3,p_4,uy_0,uy_1,uy_2,uy_3,uy_4"
+    );
+    let line: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(line.len(), rows.len(), "a row per output time");
+    for (a, b) in rows.iter().zip(&line) {
+        assert_eq!(a[0], b[0]);
+    }
+    // At t = 0 the column of height H = 2 is hydrostatic and at rest: the gauge
+    // reads H, the line ρ0 g (H − y) inside it (y = 0.5, 1, 1.5).
+    let (h, dx) = (2.0, 0.05);
+    assert!((rows[0][5] - h).abs() < dx / 10.0, "gauge: {}", rows[0][5]);
+    assert!(
+        (rows[0][6] / 1000.0 - 1.0).abs() < 0.03,
+        "density: {}",
+        rows[0][6]
+    );
+    for k in 1..4 {
+        let y = h * k as f64 / 4.0;
+        let exact = 1000.0 * 9.81 * (h - y);
+        assert!((line[0][1 + k] - exact).abs() < 1e-3 * 1000.0 * 9.81 * h);
+        assert_eq!(line[0][6 + k], 0.0);
+    }
+    // Later the column falls (u_y < 0) and the gauge at x = 0.5 drops (by
+    // 0.044 at t = 0.1, measured).
+    let last = line.last().unwrap();
+    assert!(last[6 + 2] < 0.0, "{last:?}");
+    assert!(rows.last().unwrap()[5] < h - 0.5 * dx);
+    let s = summary(&out);
+    let probes = s["probes"].as_array().unwrap();
+    let listed: Vec<(&str, &str, &str)> = probes
+        .iter()
+        .map(|p| {
+            (
+                p["name"].as_str().unwrap(),
+                p["kind"].as_str().unwrap(),
+                p["file"].as_str().unwrap(),
+            )
+        })
+        .collect();
+    assert_eq!(
+        listed,
+        [
+            ("eta", "gauge", "series.csv"),
+            ("rho_c", "point", "series.csv"),
+            ("column", "line", "probes/column.csv")
+        ]
+    );
+    assert_eq!(probes[2]["points"].as_array().unwrap().len(), 5);
+    assert_eq!(probes[2]["points"][1], serde_json::json!([0.5, 0.5]));
+    assert_eq!(probes[2]["columns"].as_array().unwrap().len(), 10);
+}
+
+#[test]
 fn hydrostatic_tank_stays_at_rest() {
     let out = tmp("hydrostatic");
     let st = sph()

@@ -1,7 +1,8 @@
 //! Checkpoint and restart: a run that goes on from its checkpoint (after a clean
 //! end, SIGTERM or `kill -9`) writes the same `series.csv` and the same
 //! `run.mcap` messages as one that ran through, bit for bit at the same thread
-//! count, with kick–drift–kick and RK4; a damaged checkpoint is a clear error.
+//! count (and the same line-probe file), with kick–drift–kick and RK4; a
+//! damaged checkpoint is a clear error.
 
 mod common;
 use common::{sph, summary, tmp};
@@ -9,11 +10,18 @@ use std::path::Path;
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
+/// The dam break's probes and a line probe (its own file, cut back and
+/// continued on a restart like `series.csv`).
+const PROBES: &str = "probes=[Front(name: \"front\"), Pressure(name: \"P1\", at: [4.0, 0.2]), \
+     Gauge(name: \"eta\", from: [0.5, 0.0], to: [0.5, 3.0]), \
+     Line(name: \"mid\", from: [0.5, 0.1], to: [3.5, 0.1], points: 7, fields: [Ux, Pressure])]";
+
 /// `sph run` of the dam break at dx = 0.05 into `out`.
 fn run(out: &Path, scheme: &str, threads: &str, t_end: &str) -> Output {
     sph()
         .args(["run", "validation/dambreak/scene.ron", "--scheme", scheme])
         .args(["--set", "dx=0.05", "--set", "output_interval=0.01"])
+        .args(["--set", PROBES])
         .args(["--t-end", t_end, "--threads", threads, "--quiet"])
         .args(["--checkpoint-every", "0.02", "--out"])
         .arg(out)
@@ -64,6 +72,16 @@ fn same_outputs(a: &Path, b: &Path, what: &str) {
     let sa = std::fs::read(a.join("series.csv")).unwrap();
     let sb = std::fs::read(b.join("series.csv")).unwrap();
     assert!(sa == sb, "{what}: series.csv differs");
+    let (la, lb) = (
+        std::fs::read(a.join("probes/mid.csv")).unwrap(),
+        std::fs::read(b.join("probes/mid.csv")).unwrap(),
+    );
+    assert_eq!(
+        String::from_utf8_lossy(&la).lines().count(),
+        String::from_utf8_lossy(&sa).lines().count(),
+        "{what}: a line-probe row per series row"
+    );
+    assert!(la == lb, "{what}: probes/mid.csv differs");
     let (ja, jb) = (summary(a), summary(b));
     for key in [
         "steps",
@@ -112,6 +130,7 @@ fn long_run() -> Command {
         "molteni",
     ])
     .args(["--set", "dx=0.05", "--set", "output_interval=0.01"])
+    .args(["--set", PROBES])
     .args([
         "--t-end",
         "1.0",

@@ -52,6 +52,9 @@ pub struct OutputMarks {
     pub mcap_messages: u32,
     /// `/particles` snapshots among them.
     pub snapshots: usize,
+    /// Bytes of each line probe's `probes/NAME.csv`, in the scene's order.
+    #[serde(default)]
+    pub line_bytes: Vec<u64>,
 }
 
 #[derive(Serialize, Deserialize)]

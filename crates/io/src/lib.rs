@@ -6,7 +6,8 @@
 //!   once a second: a run stopped by a signal or an error finishes the file, and
 //!   one killed outright leaves every closed chunk readable, its summary section
 //!   rebuilt by [`recover`] (`sph recover DIR`).
-//! * `series.csv`: one row per output time.
+//! * `series.csv`: one row per output time; `probes/NAME.csv` of each line
+//!   probe, likewise.
 //! * `summary.json`: status `running` while the run goes on, then the resolved
 //!   scheme and the run's figures (replaced atomically).
 //! * `checkpoint.bin`: the run's whole state, to go on from ([`checkpoint`]).
@@ -26,8 +27,10 @@ pub use mcap_out::RunOutputs;
 pub use point_cloud::{PointCloud, POINT_FIELDS};
 pub use read::{read_run, RunRecording, SnapshotData};
 pub use recover::{recover, Recovered};
-pub use series::SeriesWriter;
+pub use series::{ProbeLayout, SeriesWriter};
 /// Figures computed from recorded series (re-exported from the solver).
 pub use sph_solver::metrics;
-pub use summary::{write_atomic, write_json_atomic, RunningSummary, Summary, TimerShares};
+pub use summary::{
+    probe_index, write_atomic, write_json_atomic, ProbeEntry, RunningSummary, Summary, TimerShares,
+};
 pub use vtk::{export_vtk, VtkFormat};

@@ -1,8 +1,9 @@
-//! `run.mcap` and `series.csv` as an [`Observer`] of the time loop.
+//! `run.mcap`, `series.csv` and the line probes' files as an [`Observer`] of the
+//! time loop.
 
 use crate::checkpoint::{OutputMarks, RunSource, FILE_NAME};
 use crate::point_cloud::{PointCloud, SCHEMA};
-use crate::series::SeriesWriter;
+use crate::series::{ProbeLayout, SeriesWriter};
 use sph_core::Dim;
 use sph_solver::{Checkpoint, Diagnostics, Observer, Snapshot};
 use std::collections::BTreeMap;
@@ -15,7 +16,7 @@ fn to_io(e: mcap::McapError) -> io::Error {
     io::Error::other(e.to_string())
 }
 
-/// Writes `run.mcap` and `series.csv` while a run goes.
+/// Writes `run.mcap`, `series.csv` and `probes/NAME.csv` while a run goes.
 pub struct RunOutputs {
     mcap: Option<mcap::Writer<BufWriter<File>>>,
     particles: u16,
@@ -94,11 +95,12 @@ pub const TIME_METADATA: &str = "sph.time";
 const FLUSH_EVERY: Duration = Duration::from_secs(1);
 
 impl RunOutputs {
-    /// Creates `dir/run.mcap` and `dir/series.csv` with the given probe columns.
-    pub fn create(dir: &Path, probe_names: &[String]) -> io::Result<Self> {
+    /// Creates `dir/run.mcap`, `dir/series.csv` and the line probes' files
+    /// `dir/probes/NAME.csv` of `layout`.
+    pub fn create(dir: &Path, layout: &ProbeLayout) -> io::Result<Self> {
         std::fs::create_dir_all(dir)?;
-        let mcap = McapFile::create(&dir.join("run.mcap"), probe_names)?;
-        let series = SeriesWriter::create(&dir.join("series.csv"), probe_names)?;
+        let mcap = McapFile::create(&dir.join("run.mcap"), &layout.columns)?;
+        let series = SeriesWriter::create(dir, layout)?;
         Ok(Self::with(dir, mcap, series))
     }
 
@@ -120,14 +122,13 @@ impl RunOutputs {
     }
 
     /// Opens the outputs of a run in `dir` to go on from its checkpoint:
-    /// `series.csv` cut back to the checkpoint's rows, `run.mcap` written again
+    /// `series.csv` and the line probes' files cut back to the checkpoint's rows, `run.mcap` written again
     /// with its messages up to the checkpoint (also from a file a kill cut
     /// short), and the rows read back into [`RunOutputs::history`].
-    pub fn resume(dir: &Path, probe_names: &[String], marks: &OutputMarks) -> io::Result<Self> {
+    pub fn resume(dir: &Path, layout: &ProbeLayout, marks: &OutputMarks) -> io::Result<Self> {
         let bad = |m: String| io::Error::new(io::ErrorKind::InvalidData, m);
-        let series_path = dir.join("series.csv");
-        let series = SeriesWriter::resume(&series_path, marks.series_bytes)?;
-        let history = crate::series::read_rows(&series_path, probe_names.len())?;
+        let series = SeriesWriter::resume(dir, layout, marks.series_bytes, &marks.line_bytes)?;
+        let history = crate::series::read_rows(&dir.join("series.csv"), layout.columns.len())?;
         let path = dir.join("run.mcap");
         let bytes = std::fs::read(&path)?;
         let metadata = crate::read::metadata(&bytes);
@@ -148,7 +149,7 @@ impl RunOutputs {
             )));
         }
         let tmp = dir.join("run.mcap.resumed");
-        let mcap = McapFile::create(&tmp, probe_names)?;
+        let mcap = McapFile::create(&tmp, &layout.columns)?;
         let mut out = Self::with(dir, mcap, series);
         out.history = history;
         if let Some(m) = metadata.iter().find(|m| m.name == TIME_METADATA) {
@@ -233,10 +234,12 @@ impl RunOutputs {
             w.flush().map_err(to_io)?;
             self.flushed = Instant::now();
         }
+        let (series_bytes, line_bytes) = self.series.bytes()?;
         let marks = OutputMarks {
-            series_bytes: self.series.bytes()?,
+            series_bytes,
             mcap_messages: self.seq,
             snapshots: self.snapshots,
+            line_bytes,
         };
         let source = self.source.clone().unwrap_or_default();
         crate::checkpoint::write(&self.dir.join(FILE_NAME), ck, &source, &marks)

@@ -88,6 +88,61 @@ pub struct Summary {
     /// (`sph run --restart`); absent for a run from the start.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub restarted_from: Option<f64>,
+    /// The scene's probes and where their values are ([`probe_index`]).
+    pub probes: Vec<ProbeEntry>,
+}
+
+/// A probe as `summary.json` lists it: what it is and where its values are.
+#[derive(Serialize, Debug, Clone, PartialEq)]
+pub struct ProbeEntry {
+    /// Its name: the column of `series.csv`, or the line probe's file name.
+    pub name: String,
+    /// What it is (`point`, `line`, `gauge`, `pressure`, `front`, …).
+    pub kind: &'static str,
+    /// The file holding it, relative to the run's folder: `series.csv` or
+    /// `probes/NAME.csv`.
+    pub file: String,
+    /// A line probe's columns after `time`.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub columns: Vec<String>,
+    /// A line probe's points, in column order (k = 0, 1, …).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub points: Vec<Vec<f64>>,
+}
+
+/// Every probe of a scene with the file and columns that hold it.
+pub fn probe_index(scene: &sph_scene::Scene) -> Vec<ProbeEntry> {
+    scene
+        .probes
+        .iter()
+        .map(|p| {
+            let (file, points) = match p {
+                sph_scene::Probe::Line {
+                    name,
+                    from,
+                    to,
+                    points,
+                    ..
+                } => {
+                    let n = (*points).max(2);
+                    let at = |k: usize| -> Vec<f64> {
+                        let f = k as f64 / (n - 1) as f64;
+                        from.iter().zip(to).map(|(a, b)| a + (b - a) * f).collect()
+                    };
+                    let file = crate::ProbeLayout::line_file(name);
+                    (file.display().to_string(), (0..n).map(at).collect())
+                }
+                _ => ("series.csv".to_string(), Vec::new()),
+            };
+            ProbeEntry {
+                name: p.name().to_string(),
+                kind: p.kind(),
+                file,
+                columns: p.line_columns(),
+                points,
+            }
+        })
+        .collect()
 }
 
 impl Summary {
@@ -135,6 +190,7 @@ impl Summary {
             checkpoints: o.checkpoints.0,
             checkpoint_seconds: o.checkpoints.1,
             restarted_from: None,
+            probes: Vec::new(),
         }
     }
 }

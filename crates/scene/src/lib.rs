@@ -9,12 +9,14 @@
 //!    the kernel's range, fluid present and inside the domain, ...).
 
 mod families;
+mod probe;
 pub mod ron_index;
 mod scene;
 mod scheme;
 mod validate;
 
 pub use families::{DensityDiffusion, NumericalViscosity};
+pub use probe::{Probe, ProbeError, ProbeField, GAUGE_THRESHOLD};
 pub use scene::*;
 pub use scheme::*;
 pub use validate::{validate, wall_layers};

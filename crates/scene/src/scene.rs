@@ -1,5 +1,6 @@
 //! Scene description: geometry, material, forces, initial fields, outputs.
 
+use crate::Probe;
 use serde::Deserialize;
 use sph_terms::WallSlip;
 
@@ -54,7 +55,7 @@ pub struct Scene {
     /// Interval between particle snapshots on `/particles` (default: `output_interval`).
     #[serde(default)]
     pub snapshot_interval: Option<f64>,
-    /// Probes written as columns of `series.csv`.
+    /// Probes: columns of `series.csv`, or `probes/NAME.csv` for line probes.
     #[serde(default)]
     pub probes: Vec<Probe>,
     /// Instability detection.
@@ -281,83 +282,6 @@ pub enum Wall {
         /// Radius.
         radius: f64,
     },
-}
-
-/// Probes.
-#[derive(Clone, Debug, Deserialize)]
-pub enum Probe {
-    /// Shepard-interpolated fluid pressure at a point.
-    Pressure {
-        /// Column name.
-        name: String,
-        /// Position.
-        at: Vec<f64>,
-    },
-    /// Surge front: the largest coordinate of a fluid particle along an axis.
-    Front {
-        /// Column name.
-        name: String,
-        /// Axis (default 0).
-        #[serde(default)]
-        axis: usize,
-    },
-    /// Water height: the highest fluid particle within Δx of the vertical line at x.
-    WaterHeight {
-        /// Column name.
-        name: String,
-        /// Abscissa.
-        x: f64,
-    },
-    /// Kinetic energy Σ ½ m |u|².
-    KineticEnergy {
-        /// Column name.
-        name: String,
-    },
-    /// Potential energy of the body forces.
-    PotentialEnergy {
-        /// Column name.
-        name: String,
-    },
-    /// Total fluid mass.
-    TotalMass {
-        /// Column name.
-        name: String,
-    },
-    /// Largest fluid particle speed max |u_i|.
-    MaxSpeed {
-        /// Column name.
-        name: String,
-    },
-    /// Force of the fluid on the wall particles inside the box [min, max] (a
-    /// body), component along `axis`: minus the scheme's momentum terms of the
-    /// fluid–wall pairs, Σ_i m_i Σ_j∈body (du_i/dt)_ij.
-    Force {
-        /// Column name.
-        name: String,
-        /// Lower corner of the box holding the body.
-        min: Vec<f64>,
-        /// Upper corner.
-        max: Vec<f64>,
-        /// Component (0 = x).
-        #[serde(default)]
-        axis: usize,
-    },
-}
-
-impl Probe {
-    /// Column name.
-    pub fn name(&self) -> &str {
-        match self {
-            Probe::Pressure { name, .. }
-            | Probe::Front { name, .. }
-            | Probe::WaterHeight { name, .. }
-            | Probe::KineticEnergy { name }
-            | Probe::PotentialEnergy { name }
-            | Probe::TotalMass { name }
-            | Probe::MaxSpeed { name }
-            | Probe::Force { name, .. } => name,
-        }
-    }
 }
 
 /// Instability detection.

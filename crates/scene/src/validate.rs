@@ -415,25 +415,15 @@ impl<'a> Checker<'a> {
                 &format!("{p}.name"),
                 || format!("duplicate probe name `{name}`"),
             );
-            match pr {
-                Probe::Pressure { at, .. } => {
-                    self.vector(at, dim, &format!("{p}.at"));
-                }
-                Probe::Front { axis, .. } => self.check(*axis < dim, &format!("{p}.axis"), || {
-                    format!("expected an axis below {dim}")
-                }),
-                Probe::Force { min, max, axis, .. } => {
-                    self.vector(min, dim, &format!("{p}.min"));
-                    self.vector(max, dim, &format!("{p}.max"));
-                    self.check(*axis < dim, &format!("{p}.axis"), || {
-                        format!("expected an axis below {dim}")
-                    });
-                    self.check(!scene.walls.is_empty(), &p, || {
-                        "a Force probe measures the force on wall particles; the scene has no walls"
-                            .into()
-                    });
-                }
-                _ => {}
+            for (field, message) in pr.check(dim) {
+                self.errors
+                    .push(self.src.error_at(&format!("{p}.{field}"), message));
+            }
+            if let Probe::Force { .. } = pr {
+                self.check(!scene.walls.is_empty(), &p, || {
+                    "a Force probe measures the force on wall particles; the scene has no walls"
+                        .into()
+                });
             }
         }
     }

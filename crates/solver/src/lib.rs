@@ -14,6 +14,7 @@ mod assemble;
 pub mod checkpoint;
 mod flow_bound;
 mod fused;
+pub mod interpolate;
 pub mod lost;
 pub mod metrics;
 pub mod overlap;

@@ -70,7 +70,7 @@ pub fn pressure_noise(
         return out;
     };
     let t: Vec<f64> = rows.iter().map(|(t, _)| *t).collect();
-    for (k, probe) in scene.probes.iter().enumerate() {
+    for (k, probe) in scene.series_probes().enumerate() {
         if let sph_scene::Probe::Pressure { name, .. } = probe {
             let p: Vec<f64> = rows.iter().map(|(_, v)| v[k]).collect();
             if let Some(n) = pressure_noise_index(&t, &p, sc.pressure, 0.1 * sc.time) {

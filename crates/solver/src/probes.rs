@@ -1,17 +1,31 @@
-//! Probes and global diagnostics: energies, mass, point pressures, surge front,
-//! water heights.
+//! Probes and global diagnostics: energies, mass, point values, line probes,
+//! wave gauges, surge front, water heights.
 
+use crate::interpolate::{gauge, sample};
 use crate::lost::Lost;
 use crate::simulation::Simulation;
 use sph_core::{Dim, Fields, Kind, PairGeom, PairPass, Rates, Shaped, System, Term, Vector};
 use sph_kernels::Kernel;
-use sph_scene::{BodyForce, Probe, Scene};
+use sph_scene::{BodyForce, Probe, ProbeField, Scene, GAUGE_THRESHOLD};
 
 /// One probe, resolved for dimension `D`.
 #[derive(Clone, Debug)]
 pub enum ProbeKind<D: Dim> {
-    /// Shepard-interpolated fluid pressure at a point.
+    /// Shepard-interpolated fluid pressure at a point (0 outside the fluid).
     Pressure(D::V),
+    /// Shepard-interpolated field at a point (NaN outside the fluid).
+    Point(D::V, ProbeField),
+    /// Free-surface elevation on a segment ([`crate::interpolate::gauge`]).
+    Gauge {
+        /// One end.
+        from: D::V,
+        /// The other end.
+        to: D::V,
+        /// Sample spacing.
+        step: f64,
+        /// Kernel-sum threshold.
+        threshold: f64,
+    },
     /// Largest fluid coordinate along an axis.
     Front(usize),
     /// Highest fluid particle within Δx of the vertical line at x.
@@ -35,11 +49,24 @@ pub enum ProbeKind<D: Dim> {
     },
 }
 
+/// A line probe: fields at points.
+#[derive(Clone, Debug)]
+pub struct LineProbe<D: Dim> {
+    /// Name (`probes/NAME.csv`).
+    pub name: String,
+    /// The points, in order.
+    pub points: Vec<D::V>,
+    /// The fields.
+    pub fields: Vec<ProbeField>,
+}
+
 /// The probes of a scene plus what the energies need.
 #[derive(Clone, Debug)]
 pub struct ProbeSet<D: Dim> {
-    /// Named probes, in column order.
+    /// Named probes that are columns of `series.csv`, in column order.
     pub probes: Vec<(String, ProbeKind<D>)>,
+    /// Line probes, in the scene's order.
+    pub lines: Vec<LineProbe<D>>,
     /// Uniform gravity.
     pub gravity: D::V,
     /// Central forces (centre, Ω).
@@ -52,11 +79,25 @@ impl<D: Dim> ProbeSet<D> {
     /// Probes of a scene.
     pub fn from_scene(scene: &Scene) -> Self {
         let probes = scene
-            .probes
-            .iter()
-            .map(|p| {
+            .series_probes()
+            .filter_map(|p| {
                 let k = match p {
                     Probe::Pressure { at, .. } => ProbeKind::Pressure(D::from_slice(at)),
+                    Probe::Point { at, field, .. } => ProbeKind::Point(D::from_slice(at), *field),
+                    Probe::Gauge {
+                        from,
+                        to,
+                        step,
+                        threshold,
+                        ..
+                    } => ProbeKind::Gauge {
+                        from: D::from_slice(from),
+                        to: D::from_slice(to),
+                        step: step.unwrap_or(0.25 * scene.dx),
+                        threshold: threshold.unwrap_or(GAUGE_THRESHOLD),
+                    },
+                    // Its own file, not a column.
+                    Probe::Line { .. } => return None,
                     Probe::Front { axis, .. } => ProbeKind::Front(*axis),
                     Probe::WaterHeight { x, .. } => ProbeKind::WaterHeight(*x),
                     Probe::KineticEnergy { .. } => ProbeKind::Kinetic,
@@ -69,7 +110,31 @@ impl<D: Dim> ProbeSet<D> {
                         axis: *axis,
                     },
                 };
-                (p.name().to_string(), k)
+                Some((p.name().to_string(), k))
+            })
+            .collect();
+        let lines = scene
+            .probes
+            .iter()
+            .filter_map(|p| match p {
+                Probe::Line {
+                    name,
+                    from,
+                    to,
+                    points,
+                    fields,
+                } => {
+                    let (a, b) = (D::from_slice(from), D::from_slice(to));
+                    let n = (*points).max(2);
+                    Some(LineProbe {
+                        name: name.clone(),
+                        points: (0..n)
+                            .map(|k| a + (b - a) * (k as f64 / (n - 1) as f64))
+                            .collect(),
+                        fields: fields.clone(),
+                    })
+                }
+                _ => None,
             })
             .collect();
         let central = scene
@@ -82,6 +147,7 @@ impl<D: Dim> ProbeSet<D> {
             .collect();
         ProbeSet {
             probes,
+            lines,
             gravity: crate::setup::gravity_of::<D>(scene),
             central,
             dx: scene.dx,
@@ -102,8 +168,12 @@ pub struct Diagnostics {
     pub potential_energy: f64,
     /// Fluid mass.
     pub mass: f64,
-    /// Probe values by name.
+    /// Probe values by name (the columns of `series.csv`).
     pub probes: Vec<(String, f64)>,
+    /// Line probes by name: their values field by field, each over the
+    /// line's points (the columns of `probes/NAME.csv` after `time`).
+    #[serde(default)]
+    pub lines: Vec<(String, Vec<f64>)>,
     /// What the fluid particles taken out of the run so far carried.
     pub lost: Lost,
 }
@@ -210,20 +280,20 @@ pub fn diagnostics<D: Dim, K: Kernel, T: Shaped<D>>(
         .map(|(name, k)| {
             let v = match k {
                 ProbeKind::Pressure(at) => {
-                    let (mut num, mut den) = (0.0, 0.0);
-                    sim.cells.for_each_near(&s.x, *at, |j, _r, r2| {
-                        if fluid(j) {
-                            let w = sim.kernel.w(r2.sqrt()) * s.m[j] / s.rho[j];
-                            num += s.p[j] * w;
-                            den += w;
-                        }
-                    });
-                    if den > 0.0 {
-                        num / den
-                    } else {
+                    let v = sample(sim, *at).value(ProbeField::Pressure);
+                    if v.is_nan() {
                         0.0
+                    } else {
+                        v
                     }
                 }
+                ProbeKind::Point(at, field) => sample(sim, *at).value(*field),
+                ProbeKind::Gauge {
+                    from,
+                    to,
+                    step,
+                    threshold,
+                } => gauge(sim, *from, *to, *step, *threshold),
                 ProbeKind::Front(axis) => (0..s.len())
                     .filter(|&i| fluid(i))
                     .map(|i| s.x[i].get(*axis))
@@ -251,6 +321,19 @@ pub fn diagnostics<D: Dim, K: Kernel, T: Shaped<D>>(
             (name.clone(), v)
         })
         .collect();
+    let lines = ps
+        .lines
+        .iter()
+        .map(|l| {
+            let samples: Vec<_> = l.points.iter().map(|&x| sample(sim, x)).collect();
+            let values = l
+                .fields
+                .iter()
+                .flat_map(|&f| samples.iter().map(move |s| s.value(f)))
+                .collect();
+            (l.name.clone(), values)
+        })
+        .collect();
     Diagnostics {
         time: sim.time(),
         dt,
@@ -258,6 +341,7 @@ pub fn diagnostics<D: Dim, K: Kernel, T: Shaped<D>>(
         potential_energy: pe,
         mass,
         probes,
+        lines,
         lost: *lost,
     }
 }
