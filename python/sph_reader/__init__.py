@@ -20,6 +20,8 @@ __all__ = [
     "Snapshot",
     "Run",
     "read_series",
+    "read_line",
+    "Line",
     "read_snapshots",
     "read_diagnostics",
     "read_summary",
@@ -57,6 +59,35 @@ def read_series(path: str) -> Dict[str, np.ndarray]:
     header, body = rows[0], rows[1:]
     data = np.array([[float(v) for v in r] for r in body], dtype=float).reshape(len(body), len(header))
     return {name: data[:, k] for k, name in enumerate(header)}
+
+
+@dataclass
+class Line:
+    """A line probe (`probes/NAME.csv`): the output times, the points and, for
+    each field, an array of shape (times, points)."""
+
+    time: np.ndarray
+    fields: Dict[str, np.ndarray]
+    points: Optional[np.ndarray] = None
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.fields[name]
+
+
+def read_line(path: str, points: Optional[list] = None) -> Line:
+    """A line probe's file `probes/NAME.csv` (columns `time,<field>_<k>`);
+    `points`, the positions `summary.json` lists for it, are kept as given."""
+    columns = read_series(path)
+    time = columns.pop("time")
+    grouped: Dict[str, Dict[int, np.ndarray]] = {}
+    for name, values in columns.items():
+        field_name, _, k = name.rpartition("_")
+        grouped.setdefault(field_name, {})[int(k)] = values
+    fields = {
+        f: np.stack([by_k[k] for k in sorted(by_k)], axis=1).reshape(len(time), len(by_k))
+        for f, by_k in grouped.items()
+    }
+    return Line(time, fields, None if points is None else np.asarray(points, dtype=float))
 
 
 def _messages(path: str):
@@ -168,6 +199,7 @@ class Run:
     folder: str
     series: Dict[str, np.ndarray]
     summary: Optional[dict]
+    lines: Dict[str, Line] = field(default_factory=dict)
 
     def snapshots(self) -> Iterator[Snapshot]:
         """The snapshots of `run.mcap` (read when asked: they can be large)."""
@@ -181,7 +213,12 @@ class Run:
 
 
 def read_run(folder: str) -> Run:
-    """`series.csv` and `summary.json` of a run folder (snapshots on demand)."""
+    """`series.csv`, `summary.json` and the line probes (`Run.lines`, by name)
+    of a run folder (snapshots on demand)."""
     summary_path = os.path.join(folder, "summary.json")
     summary = read_summary(summary_path) if os.path.exists(summary_path) else None
-    return Run(folder, read_series(os.path.join(folder, "series.csv")), summary)
+    lines = {}
+    for p in (summary or {}).get("probes", []):
+        if p.get("kind") == "line":
+            lines[p["name"]] = read_line(os.path.join(folder, p["file"]), p.get("points"))
+    return Run(folder, read_series(os.path.join(folder, "series.csv")), summary, lines)

@@ -24,6 +24,10 @@ print(json.dumps({
     "fluid": fluid,
     "x_max": [float(s["x"][s["kind"] == 0].max()) for s in snaps],
     "diagnostics": len(diag.get("time", [])),
+    "line_shape": list(run.lines["bottom"]["p"].shape),
+    "line_p1": run.lines["bottom"]["p"][:, 1].tolist(),
+    "line_points": run.lines["bottom"].points.tolist(),
+    "line_time": run.lines["bottom"].time.tolist(),
 }))
 "#;
 
@@ -55,6 +59,11 @@ fn the_python_reader_reads_what_the_project_reads() {
             "molteni",
         ])
         .args(["--set", "dx=0.05", "--set", "snapshot_interval=0.02"])
+        .args([
+            "--set",
+            "probes=[Front(name: \"front\"), Line(name: \"bottom\", \
+            from: [0.1, 0.05], to: [3.9, 0.05], points: 9, fields: [Ux, Pressure])]",
+        ])
         .args(["--t-end", "0.1", "--quiet", "--out"])
         .arg(&out)
         .status()
@@ -88,6 +97,32 @@ fn the_python_reader_reads_what_the_project_reads() {
     assert_eq!(front, py_front);
     assert_eq!(got["status"], "ok");
     assert_eq!(got["diagnostics"], csv.lines().count() - 1);
+    // The line probe: (times, points) per field, p_1 (inside the column) as the file has it, the
+    // points from summary.json.
+    let line = std::fs::read_to_string(out.join("probes/bottom.csv")).unwrap();
+    let k = line
+        .lines()
+        .next()
+        .unwrap()
+        .split(',')
+        .position(|h| h == "p_1")
+        .unwrap();
+    let p1: Vec<f64> = line
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(k).unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(got["line_shape"], serde_json::json!([p1.len(), 9]));
+    let py_p1: Vec<f64> = got["line_p1"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert_eq!(p1, py_p1);
+    assert_eq!(got["line_time"].as_array().unwrap().len(), p1.len());
+    let x1 = got["line_points"][1][0].as_f64().unwrap();
+    assert!((x1 - (0.1 + 3.8 / 8.0)).abs() < 1e-12, "{x1}");
     // The snapshots: times, sizes and the fluid's largest x, as sph-io decodes them.
     let check = |got: &serde_json::Value, rec: &sph_io::RunRecording| {
         let times: Vec<f64> = got["times"]
