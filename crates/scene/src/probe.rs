@@ -117,6 +117,16 @@ pub enum Probe {
         #[serde(default)]
         axis: usize,
     },
+    /// Semi-axis along `axis` of the ellipse (ellipsoid in 3D) with the second
+    /// moment of the fluid particles: √((d + 2) σ²), σ² the variance of their
+    /// coordinate (each particle counted once), d the dimension — the semi-axis
+    /// itself for a uniformly filled ellipse or ellipsoid (a drop).
+    SemiAxis {
+        /// Column name.
+        name: String,
+        /// Axis (0 = x).
+        axis: usize,
+    },
     /// Water height: the highest fluid particle within Δx of the vertical line
     /// at x, plus Δx/2.
     WaterHeight {
@@ -174,6 +184,7 @@ impl Probe {
             | Probe::Line { name, .. }
             | Probe::Gauge { name, .. }
             | Probe::Front { name, .. }
+            | Probe::SemiAxis { name, .. }
             | Probe::WaterHeight { name, .. }
             | Probe::KineticEnergy { name }
             | Probe::PotentialEnergy { name }
@@ -197,6 +208,7 @@ impl Probe {
             Probe::Line { .. } => "line",
             Probe::Gauge { .. } => "gauge",
             Probe::Front { .. } => "front",
+            Probe::SemiAxis { .. } => "semi_axis",
             Probe::WaterHeight { .. } => "water_height",
             Probe::KineticEnergy { .. } => "kinetic_energy",
             Probe::PotentialEnergy { .. } => "potential_energy",
@@ -310,7 +322,7 @@ impl Probe {
                     }
                 }
             }
-            Probe::Front { axis: a, .. } => axis(*a, &mut e),
+            Probe::Front { axis: a, .. } | Probe::SemiAxis { axis: a, .. } => axis(*a, &mut e),
             Probe::Force {
                 min, max, axis: a, ..
             } => {

@@ -28,6 +28,8 @@ pub enum ProbeKind<D: Dim> {
     },
     /// Largest fluid coordinate along an axis.
     Front(usize),
+    /// √((d + 2) σ²) of the fluid coordinates along an axis.
+    SemiAxis(usize),
     /// Highest fluid particle within Δx of the vertical line at x.
     WaterHeight(f64),
     /// Kinetic energy.
@@ -99,6 +101,7 @@ impl<D: Dim> ProbeSet<D> {
                     // Its own file, not a column.
                     Probe::Line { .. } => return None,
                     Probe::Front { axis, .. } => ProbeKind::Front(*axis),
+                    Probe::SemiAxis { axis, .. } => ProbeKind::SemiAxis(*axis),
                     Probe::WaterHeight { x, .. } => ProbeKind::WaterHeight(*x),
                     Probe::KineticEnergy { .. } => ProbeKind::Kinetic,
                     Probe::PotentialEnergy { .. } => ProbeKind::Potential,
@@ -298,6 +301,16 @@ pub fn diagnostics<D: Dim, K: Kernel, T: Shaped<D>>(
                     .filter(|&i| fluid(i))
                     .map(|i| s.x[i].get(*axis))
                     .fold(f64::NEG_INFINITY, f64::max),
+                ProbeKind::SemiAxis(axis) => {
+                    let c: Vec<f64> = (0..s.len())
+                        .filter(|&i| fluid(i))
+                        .map(|i| s.x[i].get(*axis))
+                        .collect();
+                    let n = c.len() as f64;
+                    let mean = c.iter().sum::<f64>() / n;
+                    let var = c.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n;
+                    ((D::N + 2) as f64 * var).sqrt()
+                }
                 ProbeKind::WaterHeight(x0) => {
                     let up = D::N - 1;
                     (0..s.len())

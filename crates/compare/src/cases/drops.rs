@@ -21,18 +21,21 @@
 //!
 //! The semi-axes of a run are measured from the second moments of the fluid
 //! particles about their mean: a uniform ellipse with semi-axes a, b has
-//! ⟨x²⟩ = a²/4, ⟨y²⟩ = b²/4, so a = 2√⟨x²⟩ (no dependence on the spacing at the edge).
+//! ⟨x²⟩ = a²/4, ⟨y²⟩ = b²/4, so a = 2√⟨x²⟩ (no dependence on the spacing at the edge):
+//! the scene's `SemiAxis` probes along x and y, at every output time (a scene
+//! without them is measured on the particle snapshots, which the comparison
+//! then keeps).
 //!
 //! Figures:
-//! * `semi_axis_error`: the largest |a − a_exact| or |b − b_exact| over the snapshots, over R;
-//! * `major_axis_error` (elliptic drop): |b − b_exact|/b_exact at the last snapshot;
+//! * `semi_axis_error`: the largest |a − a_exact| or |b − b_exact| over the output times, over R;
+//! * `major_axis_error` (elliptic drop): |b − b_exact|/b_exact at the last output time;
 //! * `period_error` (oscillating drop): |T − T_exact|/T_exact, T the mean spacing of the
-//!   up-crossings of a − R, both from the snapshots;
+//!   up-crossings of a − R, both from the output times;
 //! * `pressure_error` (oscillating drop): RMS of (p_c − Q(t))/Q(0) over the output rows,
 //!   p_c the probe `p_centre` (the pressure-noise figure of this case).
 
 use super::{refined, CaseInfo, CaseModel, Curve, CurvePlot, Scores};
-use sph_scene::{Block, BodyForce, Scene, Velocity};
+use sph_scene::{Block, BodyForce, Probe, Scene, Velocity};
 use sph_solver::{FluidFields, Recorder};
 
 /// Which drop, with its initial state.
@@ -158,6 +161,45 @@ fn ellipse(scene: &Scene, case: &str) -> Result<(f64, f64), String> {
         ))
 }
 
+/// A drop case: the drop and the names of the scene's `SemiAxis` probes along
+/// x and y, when it has both.
+#[derive(Clone, Debug)]
+pub struct DropCase {
+    /// The drop.
+    pub drop: FreeDrop,
+    /// The probes of a and b.
+    pub semi_axes: Option<(String, String)>,
+}
+
+impl DropCase {
+    /// A drop case of `scene`.
+    pub fn new(drop: FreeDrop, scene: &Scene) -> DropCase {
+        let along = |a: usize| {
+            scene.probes.iter().find_map(|p| match p {
+                Probe::SemiAxis { name, axis } if *axis == a => Some(name.clone()),
+                _ => None,
+            })
+        };
+        DropCase {
+            drop,
+            semi_axes: along(0).zip(along(1)),
+        }
+    }
+
+    /// (t, (a, b)) at every output time from the probes, or at every snapshot.
+    fn semi_axes(&self, rec: &Recorder) -> Vec<(f64, (f64, f64))> {
+        if let Some((pa, pb)) = &self.semi_axes {
+            if let (Some(a), Some(b)) = (rec.probe(pa), rec.probe(pb)) {
+                return rec.times().into_iter().zip(a.into_iter().zip(b)).collect();
+            }
+        }
+        rec.history
+            .iter()
+            .filter_map(|f| measured_axes(f).map(|ab| (f.t, ab)))
+            .collect()
+    }
+}
+
 impl FreeDrop {
     /// The stretching drop of a scene: u = −A₀ x.
     pub fn elliptic(scene: &Scene) -> Result<FreeDrop, String> {
@@ -205,14 +247,14 @@ fn measured_axes(f: &FluidFields) -> Option<(f64, f64)> {
     Some((2.0 * sx.sqrt(), 2.0 * sy.sqrt()))
 }
 
-impl CaseModel for FreeDrop {
+impl CaseModel for DropCase {
     fn ladder(&self, scene_dx: f64, quick: bool) -> Vec<f64> {
         refined(scene_dx, quick)
     }
 
     fn keep_history(&self) -> bool {
-        // Scored at every snapshot.
-        true
+        // Without the probes, scored at every snapshot.
+        self.semi_axes.is_none()
     }
 
     fn primary(&self) -> (String, String) {
@@ -223,13 +265,9 @@ impl CaseModel for FreeDrop {
     }
 
     fn score(&self, case: &CaseInfo, rec: &Recorder, s: &mut Scores) {
-        let (d, scene) = (self, case.scene);
+        let (d, scene) = (&self.drop, case.scene);
         let r = radius(d);
-        let snaps: Vec<(f64, (f64, f64))> = rec
-            .history
-            .iter()
-            .filter_map(|f| measured_axes(f).map(|ab| (f.t, ab)))
-            .collect();
+        let snaps = self.semi_axes(rec);
         let exact: Vec<_> = snaps.iter().map(|(t, _)| d.state(*t)).collect();
         let worst = snaps
             .iter()
@@ -291,7 +329,7 @@ impl CaseModel for FreeDrop {
     }
 
     fn plots(&self, case: &CaseInfo) -> Vec<CurvePlot> {
-        let (d, name, scene) = (self, case.name, case.scene);
+        let (d, name, scene) = (&self.drop, case.name, case.scene);
         let (r, ts) = (radius(d), d.time_scale());
         let elliptic = matches!(d, FreeDrop::Elliptic { .. });
         let pts = (0..=200)

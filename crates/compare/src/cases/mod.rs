@@ -189,8 +189,14 @@ impl CaseKind {
             CaseKind::Poiseuille => Box::new(channel::Channel::poiseuille(scene)?),
             CaseKind::Cavity => Box::new(cavity::Cavity::new(folder, scene)?),
             CaseKind::StandingWave => Box::new(standing_wave::StandingWave::new(scene)?),
-            CaseKind::EllipticDrop => Box::new(drops::FreeDrop::elliptic(scene)?),
-            CaseKind::OscillatingDrop => Box::new(drops::FreeDrop::oscillating(scene)?),
+            CaseKind::EllipticDrop => Box::new(drops::DropCase::new(
+                drops::FreeDrop::elliptic(scene)?,
+                scene,
+            )),
+            CaseKind::OscillatingDrop => Box::new(drops::DropCase::new(
+                drops::FreeDrop::oscillating(scene)?,
+                scene,
+            )),
             CaseKind::Acoustic => Box::new(acoustic::Acoustic),
             CaseKind::Cylinder => Box::new(cylinder::Cylinder::new(folder, scene)?),
         })
