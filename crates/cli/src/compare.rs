@@ -26,6 +26,10 @@ pub struct CompareArgs {
     /// End time of every run (overrides the scene's and the quick one).
     #[arg(long)]
     pub t_end: Option<f64>,
+    /// Also draw each curve plot with every scheme in one axes, a colour per
+    /// scheme (`NAME_overlay.png`; `NAME.png` is one panel per scheme beyond six).
+    #[arg(long)]
+    pub overlay: bool,
     /// Override a field of every run, as `sph run --set`. Repeatable.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
@@ -161,7 +165,14 @@ pub fn compare(a: CompareArgs) -> ExitCode {
     });
     let (primary, _) = case.primary();
     crate::say!("{}", sph_compare::table(&rows, &primary));
-    match sph_compare::write(&out, &case, &case.plots(&jobs[0].scene), &rows, a.quick) {
+    match sph_compare::write(
+        &out,
+        &case,
+        &case.plots(&jobs[0].scene),
+        &rows,
+        a.quick,
+        a.overlay,
+    ) {
         Ok((files, warnings)) => {
             for w in warnings {
                 eprintln!("warning: {w}");

@@ -3,7 +3,7 @@
 
 use crate::cases::{Case, CurvePlot};
 use crate::jobs::RunRow;
-use crate::plot::{accuracy_vs_cost, curves, CostPoint};
+use crate::plot::{accuracy_vs_cost, curves, CostPoint, Layout, OVERLAY_MAX};
 use serde::Serialize;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -238,13 +238,17 @@ struct Metrics<'a> {
 }
 
 /// Writes `report.md`, `metrics.json` and the plots into `out`; returns the files
-/// written (and the plots that could not be drawn, as warnings).
+/// written (and the plots that could not be drawn, as warnings). Each curve
+/// plot `NAME.png` holds every scheme in one axes up to [`OVERLAY_MAX`] of
+/// them, one panel per scheme beyond; with `overlay`, `NAME_overlay.png` has
+/// them all in one axes as well.
 pub fn write(
     out: &Path,
     case: &Case,
     plots: &[CurvePlot],
     rows: &[RunRow],
     quick: bool,
+    overlay: bool,
 ) -> Result<(Vec<PathBuf>, Vec<String>), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let (primary, label) = case.primary();
@@ -280,13 +284,28 @@ pub fn write(
                 }
             }
         }
-        let file = out.join(format!("{}.png", p.curve));
-        match curves(&file, p, &lines) {
-            Ok(()) => {
-                pngs.push((p.title.clone(), file.clone()));
-                files.push(file);
+        let layout = if lines.len() <= OVERLAY_MAX {
+            Layout::Overlay
+        } else {
+            Layout::Grid
+        };
+        let mut kinds = vec![(format!("{}.png", p.curve), layout, p.title.clone())];
+        if overlay {
+            kinds.push((
+                format!("{}_overlay.png", p.curve),
+                Layout::Overlay,
+                format!("{} (all schemes)", p.title),
+            ));
+        }
+        for (name, layout, title) in kinds {
+            let file = out.join(name);
+            match curves(&file, p, &lines, layout) {
+                Ok(_) => {
+                    pngs.push((title, file.clone()));
+                    files.push(file);
+                }
+                Err(e) => warnings.push(format!("{}: {e}", file.display())),
             }
-            Err(e) => warnings.push(format!("{}: {e}", file.display())),
         }
     }
     let pts: Vec<CostPoint> = rows
@@ -318,7 +337,7 @@ pub fn write(
         )
     };
     match accuracy_vs_cost(&file, &title, label, &pts) {
-        Ok(()) => {
+        Ok(_) => {
             pngs.push(("accuracy versus cost".into(), file.clone()));
             files.push(file);
         }

@@ -72,7 +72,10 @@ impl CaseModel for DamBreak {
             log_y: false,
             // The front reaches the far wall (Z = 4) at T ≈ 3.
             x_max: Some(3.6),
-            references: vec![("Koshizuka & Oka 1996".into(), self.reference.clone())],
+            references: vec![(
+                "Koshizuka & Oka 1996 (experiment)".into(),
+                self.reference.clone(),
+            )],
         }];
         v.extend(case.probe_plots());
         v

@@ -349,7 +349,15 @@ impl CaseModel for DropCase {
             y_label: "semi-axis / R".into(),
             log_y: false,
             x_max: None,
-            references: vec![("exact (ODE)".into(), pts)],
+            references: vec![(
+                if elliptic {
+                    "exact ODE, Monaghan 1994"
+                } else {
+                    "exact ODE, Monaghan & Rafiee 2013"
+                }
+                .into(),
+                pts,
+            )],
         }]
     }
 }

@@ -158,7 +158,7 @@ impl CaseModel for TaylorGreen {
             y_label: "E_k / E_k(0)".into(),
             log_y: true,
             x_max: None,
-            references: vec![("exact e^(2bt)".into(), pts)],
+            references: vec![("exact e^(2bt), Taylor & Green 1937".into(), pts)],
         }]
     }
 
