@@ -605,7 +605,7 @@ pub trait PairPass<D: Dim>: Sync {
     fn finish(&self, f: &Fields<'_, D>, i: usize, acc: Self::Acc, out: &mut Self::Out);
 }
 
-/// Helper for terms: |r|² regularised by η² = (0.01 h)², as in Monaghan 1992 and Morris et al. 1997.
+/// Helper for terms: the regularisation η² = 0.01 h² (η = 0.1 h) of |r|², as in Monaghan 1992 and Morris et al. 1997.
 #[inline(always)]
 pub fn eta2(h: f64) -> f64 {
     0.01 * h * h

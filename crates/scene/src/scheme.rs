@@ -8,7 +8,7 @@ use sph_integrators::IntegratorKind;
 use sph_kernels::KernelKind;
 use sph_riemann::RiemannSph;
 use sph_shifting::LesViscosity;
-use sph_terms::{ArtificialViscosity, PressureForm};
+use sph_terms::{ArtificialViscosity, PressureForm, ViscousRegularisation};
 
 fn default_k_a() -> f64 {
     0.25
@@ -76,6 +76,12 @@ pub struct SchemeSpec {
     /// pressure sum with |p_i| (default false; see `sph_terms::tensile_control`).
     #[serde(default)]
     pub tensile_control: bool,
+    /// How the laminar viscosity (Morris et al. 1997, on when the fluid has a
+    /// viscosity) regularises |r_ij|²: `Sum`, Morris et al.'s |r_ij|² + η²
+    /// (default; the effective viscosity is 1.4 % low), or `Floor`,
+    /// max(|r_ij|², η²) (see `sph_terms::MorrisViscosity`).
+    #[serde(default)]
+    pub viscous_regularisation: ViscousRegularisation,
     /// Monaghan–Gingold artificial viscosity (off when absent).
     #[serde(default)]
     pub artificial_viscosity: Option<ArtificialViscosity>,
@@ -129,6 +135,7 @@ impl SchemeSpec {
             pressure_gradient: PressureForm::default(),
             wall_suction: default_true(),
             tensile_control: false,
+            viscous_regularisation: ViscousRegularisation::default(),
             artificial_viscosity: None,
             delta_sph_viscosity: None,
             density_diffusion: None,

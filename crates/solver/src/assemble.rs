@@ -44,6 +44,7 @@ pub fn standard_terms<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> StandardTer
         numerical,
         laminar: (scene.fluid.viscosity > 0.0).then_some(MorrisViscosity {
             nu: scene.fluid.viscosity,
+            regularisation: scheme.viscous_regularisation,
         }),
         diffusion,
         xsph: on(&scheme.xsph),

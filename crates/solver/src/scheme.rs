@@ -141,6 +141,9 @@ impl<X, I> Scheme<X, I> {
         /// The tensile instability control of δ⁺-SPH.
         tensile_control: bool => |s, v| s.tensile_control = v);
     setter!(
+        /// The laminar viscosity's regularisation of |r_ij|².
+        viscous_regularisation: sph_terms::ViscousRegularisation => |s, v| s.viscous_regularisation = v);
+    setter!(
         /// Whether walls may pull fluid through the pressure term.
         wall_suction: bool => |s, v| s.wall_suction = v);
     setter!(

@@ -20,7 +20,7 @@ pub use artificial_viscosity::ArtificialViscosity;
 pub use central_force::CentralForce;
 pub use continuity::Continuity;
 pub use gravity::Gravity;
-pub use morris_viscosity::MorrisViscosity;
+pub use morris_viscosity::{MorrisViscosity, ViscousRegularisation};
 pub use pressure_gradient::{PressureForm, PressureGradient};
 pub use renormalisation::{Renormalisation, RenormalisationOut};
 pub use velocity_relaxation::VelocityRelaxation;

@@ -15,7 +15,8 @@
 //! Figures of the cases `Couette` and `Poiseuille`: `l1_velocity`, the L1 error of
 //! v_x over the fluid particles at the last snapshot, Σ_i |v_x,i − v_x(y_i, t)| / N,
 //! over the steady peak speed (V0, or F L²/(8ν)), and `l1_velocity_max`, the largest
-//! of it over every snapshot of the start-up. Curves: the final profile v_x(y) and
+//! of it over every snapshot of the start-up; `centre_error`, the mean error of v_x
+//! on the centre line at the last snapshot over the same scale. Curves: the final profile v_x(y) and
 //! the mid-channel speed against time, each with the series solution.
 
 use super::{refined, CaseInfo, CaseModel, Curve, CurvePlot, Scores};
@@ -114,6 +115,23 @@ impl ChannelFlow {
                 .map(|(x, u)| (u[0] - self.velocity(x[1] - y0, f.t)).abs())
                 .sum();
         Some(sum / f.x.len() as f64 / self.scale())
+    }
+}
+
+impl ChannelFlow {
+    /// |mean (v_x,i − v_x(y_i, t))| over V of the fluid particles on the
+    /// centre line (within Δx/2 of y = L/2: the middle row, or the two rows
+    /// around it); `None` without such particles.
+    pub fn centre_error(&self, f: &FluidFields, y0: f64, dx: f64) -> Option<f64> {
+        let mid = 0.5 * self.width();
+        let e: Vec<f64> = f
+            .x
+            .iter()
+            .zip(&f.u)
+            .filter(|(x, _)| (x[1] - y0 - mid).abs() <= 0.51 * dx)
+            .map(|(x, u)| u[0] - self.velocity(x[1] - y0, f.t))
+            .collect();
+        (!e.is_empty()).then(|| (e.iter().sum::<f64>() / e.len() as f64).abs() / self.scale())
     }
 }
 
@@ -237,6 +255,9 @@ impl CaseModel for Channel {
         if let Some(last) = &rec.last {
             if let Some(e) = flow.l1_error(last, y0) {
                 s.metrics.insert("l1_velocity".into(), e);
+            }
+            if let Some(e) = flow.centre_error(last, y0, scene.dx) {
+                s.metrics.insert("centre_error".into(), e);
             }
             let layers = (l / scene.dx).round() as usize;
             s.curves.push(Curve {

@@ -12,7 +12,10 @@ use sph_core::{EquationOfState, EvalMode, Kind, Shaped, System, D2};
 use sph_integrators::{AnyIntegrator, Integrator, IntegratorKind};
 use sph_kernels::{Kernel, WendlandC2};
 use sph_solver::{ParticleSet, SimConfig, Simulation};
-use sph_terms::{ArtificialViscosity, Continuity, MorrisViscosity, PressureForm, PressureGradient};
+use sph_terms::{
+    ArtificialViscosity, Continuity, MorrisViscosity, PressureForm, PressureGradient,
+    ViscousRegularisation,
+};
 
 const H: f64 = 0.06;
 
@@ -102,7 +105,11 @@ fn all_terms(form: PressureForm) -> impl Shaped<D2> {
             ..Default::default()
         },
         ArtificialViscosity { alpha: 0.1 },
-        MorrisViscosity { nu: 1e-2 },
+        MorrisViscosity::new(1e-2),
+        MorrisViscosity {
+            nu: 1e-2,
+            regularisation: ViscousRegularisation::Floor,
+        },
     )
 }
 
@@ -147,7 +154,7 @@ fn laminar_viscosity_is_not_central() {
             )
         })
         .collect();
-    let (f, x, _, _) = rates(particles(j, 16), (MorrisViscosity { nu: 1e-2 },), false);
+    let (f, x, _, _) = rates(particles(j, 16), (MorrisViscosity::new(1e-2),), false);
     let torque: f64 = f.iter().zip(&x).map(|(fi, xi)| xi.perp_dot(*fi)).sum();
     let scale: f64 = f
         .iter()
