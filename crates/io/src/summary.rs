@@ -116,30 +116,18 @@ pub fn probe_index(scene: &sph_scene::Scene) -> Vec<ProbeEntry> {
         .probes
         .iter()
         .map(|p| {
-            let (file, points) = match p {
-                sph_scene::Probe::Line {
-                    name,
-                    from,
-                    to,
-                    points,
-                    ..
-                } => {
-                    let n = (*points).max(2);
-                    let at = |k: usize| -> Vec<f64> {
-                        let f = k as f64 / (n - 1) as f64;
-                        from.iter().zip(to).map(|(a, b)| a + (b - a) * f).collect()
-                    };
-                    let file = crate::ProbeLayout::line_file(name);
-                    (file.display().to_string(), (0..n).map(at).collect())
+            let file = match p {
+                sph_scene::Probe::Line { name, .. } => {
+                    crate::ProbeLayout::line_file(name).display().to_string()
                 }
-                _ => ("series.csv".to_string(), Vec::new()),
+                _ => "series.csv".to_string(),
             };
             ProbeEntry {
                 name: p.name().to_string(),
                 kind: p.kind(),
                 file,
                 columns: p.line_columns(),
-                points,
+                points: p.line_points(),
             }
         })
         .collect()

@@ -218,6 +218,25 @@ impl Probe {
         }
     }
 
+    /// The points of a line probe, k = 0 … points − 1, evenly from `from` to
+    /// `to` (both included); empty for other probes.
+    pub fn line_points(&self) -> Vec<Vec<f64>> {
+        match self {
+            Probe::Line {
+                from, to, points, ..
+            } => {
+                let n = (*points).max(2);
+                (0..n)
+                    .map(|k| {
+                        let f = k as f64 / (n - 1) as f64;
+                        from.iter().zip(to).map(|(a, b)| a + (b - a) * f).collect()
+                    })
+                    .collect()
+            }
+            _ => Vec::new(),
+        }
+    }
+
     /// The column headers of a line probe's file after `time`: `<field>_<k>`.
     pub fn line_columns(&self) -> Vec<String> {
         match self {

@@ -120,23 +120,11 @@ impl<D: Dim> ProbeSet<D> {
             .probes
             .iter()
             .filter_map(|p| match p {
-                Probe::Line {
-                    name,
-                    from,
-                    to,
-                    points,
-                    fields,
-                } => {
-                    let (a, b) = (D::from_slice(from), D::from_slice(to));
-                    let n = (*points).max(2);
-                    Some(LineProbe {
-                        name: name.clone(),
-                        points: (0..n)
-                            .map(|k| a + (b - a) * (k as f64 / (n - 1) as f64))
-                            .collect(),
-                        fields: fields.clone(),
-                    })
-                }
+                Probe::Line { name, fields, .. } => Some(LineProbe {
+                    name: name.clone(),
+                    points: p.line_points().iter().map(|x| D::from_slice(x)).collect(),
+                    fields: fields.clone(),
+                }),
                 _ => None,
             })
             .collect();

@@ -124,13 +124,12 @@ impl ChannelFlow {
     /// around it); `None` without such particles.
     pub fn centre_error(&self, f: &FluidFields, y0: f64, dx: f64) -> Option<f64> {
         let mid = 0.5 * self.width();
-        let e: Vec<f64> = f
-            .x
-            .iter()
-            .zip(&f.u)
-            .filter(|(x, _)| (x[1] - y0 - mid).abs() <= 0.51 * dx)
-            .map(|(x, u)| u[0] - self.velocity(x[1] - y0, f.t))
-            .collect();
+        let e: Vec<f64> =
+            f.x.iter()
+                .zip(&f.u)
+                .filter(|(x, _)| (x[1] - y0 - mid).abs() <= 0.51 * dx)
+                .map(|(x, u)| u[0] - self.velocity(x[1] - y0, f.t))
+                .collect();
         (!e.is_empty()).then(|| (e.iter().sum::<f64>() / e.len() as f64).abs() / self.scale())
     }
 }
