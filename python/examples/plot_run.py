@@ -1,5 +1,5 @@
 """Plot a run of `sph run`: its probes against time, and its last snapshot's
-fluid particles coloured by pressure.
+fluid particles coloured by pressure, with the points of its line probes.
 
     python python/examples/plot_run.py out/dambreak-molteni --out dambreak.png
 """
@@ -45,6 +45,11 @@ def main() -> None:
         right.set_xlabel("x [m]")
         right.set_ylabel("y [m]")
         right.set_title(f"fluid at t = {last.t:.3f} s")
+        for name, line in run.lines.items():
+            if line.points is not None and len(line.points):
+                right.plot(line.points[:, 0], line.points[:, 1], "r.-", ms=4, label=f"line probe {name}")
+        if run.lines:
+            right.legend(loc="upper right", fontsize=8)
     scheme = (run.summary or {}).get("scheme", {}).get("name", "")
     fig.suptitle(f"{(run.summary or {}).get('scene', a.folder)} {scheme}")
     fig.tight_layout()
