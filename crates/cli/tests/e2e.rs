@@ -140,24 +140,23 @@ fn point_line_and_gauge_probes_are_written_and_listed_in_the_summary() {
         .status()
         .unwrap();
     assert!(st.success());
-    let series = std::fs::read_to_string(out.join("series.csv")).unwrap();
-    let mut lines = series.lines();
+    // A CSV file's header and rows.
+    let csv = |name: &str| -> (String, Vec<Vec<f64>>) {
+        let text = std::fs::read_to_string(out.join(name)).unwrap();
+        let mut lines = text.lines();
+        let header = lines.next().unwrap().to_string();
+        let rows = lines
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect();
+        (header, rows)
+    };
+    let (header, rows) = csv("series.csv");
     assert_eq!(
-        lines.next().unwrap(),
+        header,
         "time,dt,kinetic_energy,potential_energy,mass,eta,rho_c,lost_particles,lost_mass,lost_energy"
     );
-    let rows: Vec<Vec<f64>> = lines
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
-    let file = std::fs::read_to_string(out.join("probes/column.csv")).unwrap();
-    let mut lines = file.lines();
-    assert_eq!(
-        lines.next().unwrap(),
-        "time,p_0,p_1,p_2,p_3,p_4,uy_0,uy_1,uy_2,uy_3,uy_4"
-    );
-    let line: Vec<Vec<f64>> = lines
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
+    let (header, line) = csv("probes/column.csv");
+    assert_eq!(header, "time,p_0,p_1,p_2,p_3,p_4,uy_0,uy_1,uy_2,uy_3,uy_4");
     assert_eq!(line.len(), rows.len(), "a row per output time");
     for (a, b) in rows.iter().zip(&line) {
         assert_eq!(a[0], b[0]);

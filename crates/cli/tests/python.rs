@@ -46,6 +46,30 @@ fn read_with_python(
     serde_json::from_slice(&o.stdout).unwrap()
 }
 
+/// The column `name` of a CSV text.
+fn column(csv: &str, name: &str) -> Vec<f64> {
+    let k = csv
+        .lines()
+        .next()
+        .unwrap()
+        .split(',')
+        .position(|h| h == name)
+        .unwrap();
+    csv.lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(k).unwrap().parse().unwrap())
+        .collect()
+}
+
+/// A JSON array of numbers.
+fn floats(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
 #[test]
 fn the_python_reader_reads_what_the_project_reads() {
     let package = format!("{}[plot]", root().join("python").display());
@@ -82,44 +106,15 @@ fn the_python_reader_reads_what_the_project_reads() {
         .collect();
     assert_eq!(columns, header);
     assert_eq!(got["rows"], csv.lines().count() - 1);
-    let k = header.iter().position(|h| *h == "front").unwrap();
-    let front: Vec<f64> = csv
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').nth(k).unwrap().parse().unwrap())
-        .collect();
-    let py_front: Vec<f64> = got["front"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_f64().unwrap())
-        .collect();
-    assert_eq!(front, py_front);
+    assert_eq!(column(&csv, "front"), floats(&got["front"]));
     assert_eq!(got["status"], "ok");
     assert_eq!(got["diagnostics"], csv.lines().count() - 1);
     // The line probe: (times, points) per field, p_1 (inside the column) as the file has it, the
     // points from summary.json.
     let line = std::fs::read_to_string(out.join("probes/bottom.csv")).unwrap();
-    let k = line
-        .lines()
-        .next()
-        .unwrap()
-        .split(',')
-        .position(|h| h == "p_1")
-        .unwrap();
-    let p1: Vec<f64> = line
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').nth(k).unwrap().parse().unwrap())
-        .collect();
+    let p1 = column(&line, "p_1");
     assert_eq!(got["line_shape"], serde_json::json!([p1.len(), 9]));
-    let py_p1: Vec<f64> = got["line_p1"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_f64().unwrap())
-        .collect();
-    assert_eq!(p1, py_p1);
+    assert_eq!(p1, floats(&got["line_p1"]));
     assert_eq!(got["line_time"].as_array().unwrap().len(), p1.len());
     let x1 = got["line_points"][1][0].as_f64().unwrap();
     assert!((x1 - (0.1 + 3.8 / 8.0)).abs() < 1e-12, "{x1}");
