@@ -218,6 +218,18 @@ impl Probe {
         }
     }
 
+    /// The points the probe is placed at, by field name (`at`, or a segment's
+    /// `from` and `to`), for the check that they lie in the domain.
+    pub fn positions(&self) -> Vec<(&'static str, &[f64])> {
+        match self {
+            Probe::Pressure { at, .. } | Probe::Point { at, .. } => vec![("at", at)],
+            Probe::Line { from, to, .. } | Probe::Gauge { from, to, .. } => {
+                vec![("from", from), ("to", to)]
+            }
+            _ => Vec::new(),
+        }
+    }
+
     /// The points of a line probe, k = 0 … points − 1, evenly from `from` to
     /// `to` (both included); empty for other probes.
     pub fn line_points(&self) -> Vec<Vec<f64>> {

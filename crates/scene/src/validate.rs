@@ -419,6 +419,19 @@ impl<'a> Checker<'a> {
                 self.errors
                     .push(self.src.error_at(&format!("{p}.{field}"), message));
             }
+            if self.dom_ok {
+                let d = &scene.domain;
+                for (field, x) in pr.positions() {
+                    let inside =
+                        x.len() != dim || (0..dim).all(|a| x[a] >= d.min[a] && x[a] <= d.max[a]);
+                    self.check(inside, &format!("{p}.{field}"), || {
+                        format!(
+                            "expected a point inside the domain [{:?}, {:?}], found {x:?} (no particle can reach it)",
+                            d.min, d.max
+                        )
+                    });
+                }
+            }
             if let Probe::Force { .. } = pr {
                 self.check(!scene.walls.is_empty(), &p, || {
                     "a Force probe measures the force on wall particles; the scene has no walls"

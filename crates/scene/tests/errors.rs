@@ -166,6 +166,17 @@ fn particles_outside_the_domain() {
 }
 
 #[test]
+fn probes_outside_the_domain_or_with_a_bad_file_name() {
+    let t = SCENE.replace(
+        "    t_end",
+        "    probes: [Gauge(name: \"g\", from: [1.0, 0.0], to: [1.0, 3.0]), Line(name: \"a/b\", from: [0.0, 0.0], to: [1.0, 1.0], points: 3, fields: [Ux])],\n    t_end",
+    );
+    let r = check(&t, &[]);
+    expect(r.clone(), "probes[0].to", 10, 53, "inside the domain");
+    expect(r, "probes[1].name", 10, 77, "file name");
+}
+
+#[test]
 fn wrong_vector_length() {
     expect(
         check(SCENE, &[("body_forces[0]", "Gravity([0.0, -9.81, 0.0])")]),
