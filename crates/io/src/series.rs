@@ -75,14 +75,6 @@ impl ProbeLayout {
         }
     }
 
-    /// A layout of `series.csv` columns only.
-    pub fn columns(names: &[String]) -> Self {
-        ProbeLayout {
-            columns: names.to_vec(),
-            lines: Vec::new(),
-        }
-    }
-
     /// The file of a line probe, relative to the run's folder.
     pub fn line_file(name: &str) -> PathBuf {
         Path::new("probes").join(format!("{name}.csv"))

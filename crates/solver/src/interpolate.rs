@@ -34,14 +34,10 @@ impl<D: Dim> Sample<D> {
     /// [`ProbeField::KernelSum`]); NaN where no fluid particle is within the
     /// support.
     pub fn value(&self, field: ProbeField) -> f64 {
-        if field == ProbeField::KernelSum {
-            return self.kernel_sum;
-        }
-        if self.kernel_sum <= 0.0 {
-            return f64::NAN;
-        }
         let g = self.kernel_sum;
         match field {
+            ProbeField::KernelSum => g,
+            _ if g <= 0.0 => f64::NAN,
             ProbeField::Pressure => self.p / g,
             ProbeField::Density => self.rho / g,
             ProbeField::Ux => self.u.get(0) / g,
@@ -49,7 +45,6 @@ impl<D: Dim> Sample<D> {
             ProbeField::Uz if D::N > 2 => self.u.get(2) / g,
             ProbeField::Uz => 0.0,
             ProbeField::Speed => self.u.norm2().sqrt() / g,
-            ProbeField::KernelSum => g,
         }
     }
 }

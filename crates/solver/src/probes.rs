@@ -290,13 +290,14 @@ pub fn diagnostics<D: Dim, K: Kernel, T: Shaped<D>>(
                     .map(|i| s.x[i].get(*axis))
                     .fold(f64::NEG_INFINITY, f64::max),
                 ProbeKind::SemiAxis(axis) => {
-                    let c: Vec<f64> = (0..s.len())
-                        .filter(|&i| fluid(i))
-                        .map(|i| s.x[i].get(*axis))
-                        .collect();
-                    let n = c.len() as f64;
-                    let mean = c.iter().sum::<f64>() / n;
-                    let var = c.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n;
+                    let c = || {
+                        (0..s.len())
+                            .filter(|&i| fluid(i))
+                            .map(|i| s.x[i].get(*axis))
+                    };
+                    let n = c().count() as f64;
+                    let mean = c().sum::<f64>() / n;
+                    let var = c().map(|x| (x - mean).powi(2)).sum::<f64>() / n;
                     ((D::N + 2) as f64 * var).sqrt()
                 }
                 ProbeKind::WaterHeight(x0) => {

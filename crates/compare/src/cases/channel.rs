@@ -116,9 +116,7 @@ impl ChannelFlow {
                 .sum();
         Some(sum / f.x.len() as f64 / self.scale())
     }
-}
 
-impl ChannelFlow {
     /// |mean (v_x,i − v_x(y_i, t))| over V of the fluid particles on the
     /// centre line (within Δx/2 of y = L/2: the middle row, or the two rows
     /// around it); `None` without such particles.

@@ -35,15 +35,6 @@ impl Axis {
         }
     }
 
-    /// A value in the axis's units (log10 on a logarithmic axis).
-    pub fn to_axis(&self, v: f64) -> f64 {
-        if self.log {
-            v.max(1e-300).log10()
-        } else {
-            v
-        }
-    }
-
     /// The label of the tick at `v` (axis units).
     pub fn tick_label(&self, v: f64) -> String {
         if self.log {

@@ -2,7 +2,7 @@
 //! run labelled beside its marker where no other label or marker is.
 
 use super::axes::{extent, padded, Axis};
-use super::{err, font};
+use super::{err, font, Rect};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -135,9 +135,6 @@ pub fn accuracy_vs_cost(
         labels,
     })
 }
-
-/// A box in pixels: (left, top, right, bottom).
-pub type Rect = (i32, i32, i32, i32);
 
 /// The box a marker of the accuracy-versus-cost plot covers, centred at `at`.
 fn marker_box(at: (i32, i32)) -> Rect {

@@ -5,7 +5,7 @@
 //! it, so that what a PNG shows can be checked on the figure.
 
 use super::axes::{clip, extent, padded, y_range, Axis};
-use super::{colour, err, font};
+use super::{colour, err, font, Rect};
 use crate::cases::CurvePlot;
 use plotters::prelude::*;
 use std::path::Path;
@@ -100,6 +100,10 @@ const GREY_RGB: (u8, u8, u8) = (120, 120, 120);
 
 /// Height of a row of a legend.
 const LEGEND_ROW: u32 = 24;
+
+/// Entries per row of the grid's legend strip: references, then schemes.
+const REFERENCES_PER_ROW: usize = 2;
+const SCHEMES_PER_ROW: usize = 4;
 
 /// Width of the overlay's legend column, right of its axes.
 const LEGEND_COLUMN: u32 = 380;
@@ -243,7 +247,7 @@ pub fn curve_figure(
 
 /// Rows of the grid's legend strip: the references, then the schemes four to a row.
 fn legend_rows(references: &[Series], schemes: &[Series]) -> u32 {
-    (references.len().div_ceil(2) + schemes.len().div_ceil(4)) as u32
+    (references.len().div_ceil(REFERENCES_PER_ROW) + schemes.len().div_ceil(SCHEMES_PER_ROW)) as u32
 }
 
 /// Builds the figure of `plot` and draws it to `path`; returns the figure.
@@ -265,14 +269,11 @@ pub fn render(path: &Path, fig: &CurveFigure) -> Result<(), String> {
     root.present().map_err(err)
 }
 
-/// A box in pixels: (left, top, right, bottom).
-pub type PixelBox = (i32, i32, i32, i32);
-
 /// Draws a figure on `root`; returns each panel's plotting area in pixels.
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, plotters::coord::Shift>,
     fig: &CurveFigure,
-) -> Result<Vec<PixelBox>, String> {
+) -> Result<Vec<Rect>, String> {
     font();
     root.fill(&WHITE).map_err(err)?;
     let titled = root.titled(&fig.title, ("sans-serif", 28)).map_err(err)?;
@@ -329,7 +330,7 @@ fn legend_strip<DB: DrawingBackend>(
     let (refs, schemes): (Vec<&LegendEntry>, Vec<&LegendEntry>) =
         legend.iter().partition(|e| e.reference);
     let mut y = 4;
-    for (entries, per_row) in [(refs, 2usize), (schemes, 4usize)] {
+    for (entries, per_row) in [(refs, REFERENCES_PER_ROW), (schemes, SCHEMES_PER_ROW)] {
         for row in entries.chunks(per_row) {
             for (k, e) in row.iter().enumerate() {
                 let x = 20 + k as i32 * (w as i32 - 40) / per_row as i32;
@@ -356,7 +357,7 @@ fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
     panel: &Panel,
     small: bool,
-) -> Result<PixelBox, String> {
+) -> Result<Rect, String> {
     let (x, y) = (&panel.x, &panel.y);
     let mut b = ChartBuilder::on(area);
     b.margin(if small { 8 } else { 15 })

@@ -18,6 +18,9 @@ pub use map::{stability_map, MapPanel};
 use plotters::prelude::*;
 use std::sync::Once;
 
+/// A box in pixels: (left, top, right, bottom).
+pub type Rect = (i32, i32, i32, i32);
+
 static FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 static REGISTER: Once = Once::new();
 
