@@ -86,6 +86,9 @@ pub trait Dim: Copy + Clone + Debug + Default + Send + Sync + 'static {
     fn to_xyz(v: Self::V) -> [f64; 3];
     /// Volume of the unit ball (π in 2D, 4π/3 in 3D).
     fn unit_ball() -> f64;
+    /// A model of either dimension as a term of this one (see
+    /// [`crate::SharedTerm`]).
+    fn dyn_term(m: &dyn crate::shared::DynModel) -> &dyn crate::Term<Self>;
 }
 
 /// Two dimensions.
@@ -276,6 +279,9 @@ impl Dim for D2 {
     fn to_xyz(v: DVec2) -> [f64; 3] {
         [v.x, v.y, 0.0]
     }
+    fn dyn_term(m: &dyn crate::shared::DynModel) -> &dyn crate::Term<Self> {
+        m
+    }
     fn unit_ball() -> f64 {
         std::f64::consts::PI
     }
@@ -294,6 +300,9 @@ impl Dim for D3 {
     }
     fn to_xyz(v: DVec3) -> [f64; 3] {
         [v.x, v.y, v.z]
+    }
+    fn dyn_term(m: &dyn crate::shared::DynModel) -> &dyn crate::Term<Self> {
+        m
     }
     fn unit_ball() -> f64 {
         4.0 * std::f64::consts::PI / 3.0

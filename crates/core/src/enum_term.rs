@@ -4,7 +4,8 @@
 /// method delegating to the active variant (one predicted `match` per call): how
 /// a run-time slot selects one model of a family. Every variant's type
 /// implements [`crate::Model`]; attributes before the name (derives) and before
-/// each variant (serde's) are passed on.
+/// each variant (serde's) are passed on; the enum derives `Clone` and `Debug`
+/// (`Copy` where the attributes ask for it).
 ///
 /// ```ignore
 /// enum_term!(pub Diffusion { Molteni(MolteniColagrossi), Antuono(Antuono) });
@@ -13,9 +14,13 @@
 macro_rules! enum_term {
     ($(#[$m:meta])* $vis:vis $name:ident { $($(#[$vm:meta])* $var:ident($(#[$fm:meta])* $ty:ty)),+ $(,)? }) => {
         $(#[$m])*
-        #[derive(Copy, Clone, Debug)]
+        #[derive(Clone, Debug)]
         $vis enum $name {
             $($(#[$vm])* $var($(#[$fm])* $ty)),+
+        }
+        impl $name {
+            /// The variants' names, in order (the names a scheme file selects by).
+            pub const NAMES: &'static [&'static str] = &[$(stringify!($var)),+];
         }
         impl<D: $crate::Dim> $crate::Term<D> for $name
         where

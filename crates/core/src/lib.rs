@@ -11,6 +11,7 @@ pub mod model;
 pub mod rates;
 pub mod rhs;
 pub mod scatter;
+pub mod shared;
 pub mod state;
 pub mod system;
 pub mod term;
@@ -23,6 +24,7 @@ pub use model::{Model, ParamError};
 pub use rates::{RateArray, RateChunk, SharedRates, RATE_CHUNK};
 pub use rhs::{finish_particle, RateOut, RatePair, RhsPass};
 pub use scatter::{finish_scatter, fused_visits, PairScatter, RhsScatter};
+pub use shared::{DynModel, SharedTerm};
 pub use state::{permute_in_place, retain_mask, Evolved, Kind, Rates, State};
 pub use system::{Parts, System};
 pub use term::{

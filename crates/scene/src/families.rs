@@ -2,7 +2,10 @@
 //! itself a term (one predicted `match` per pair) and that a scheme file names
 //! by variant: `density_diffusion: Antuono(delta: 0.1)` deserialises into
 //! [`DensityDiffusion::Antuono`] holding the model type itself. A new model of a
-//! family is its own file in its crate, exported there, and its variant here.
+//! family is its own file in its crate, exported there, and its variant here;
+//! a model defined outside the workspace registers its name instead
+//! ([`crate::registry`]) and needs no variant: a scheme's `density_diffusion`
+//! holds either ([`crate::DensityDiffusionChoice`]).
 
 use serde::{Deserialize, Serialize};
 use sph_core::enum_term;
@@ -15,7 +18,7 @@ use sph_terms::ArtificialViscosity;
 
 enum_term!(
     /// Diffusion in the continuity equation (or, for EDAC, the pressure equation).
-    #[derive(PartialEq, Serialize, Deserialize)]
+    #[derive(Copy, PartialEq, Serialize, Deserialize)]
     pub DensityDiffusion {
         /// Molteni & Colagrossi 2009.
         MolteniColagrossi(MolteniColagrossi),
@@ -45,7 +48,7 @@ enum_term!(
 
 enum_term!(
     /// Numerical viscosity in the momentum equation.
-    #[derive(PartialEq)]
+    #[derive(Copy, PartialEq)]
     pub NumericalViscosity {
         /// Monaghan–Gingold (approaching pairs only).
         MonaghanGingold(ArtificialViscosity),

@@ -11,6 +11,7 @@
 mod families;
 mod packing;
 mod probe;
+pub mod registry;
 pub mod ron_index;
 mod scene;
 mod scheme;
@@ -19,6 +20,9 @@ mod validate;
 pub use families::{DensityDiffusion, NumericalViscosity};
 pub use packing::{Packing, PackingError};
 pub use probe::{Probe, ProbeError, ProbeField, GAUGE_THRESHOLD};
+pub use registry::{
+    register_density_diffusion, registered_density_diffusion, DensityDiffusionChoice,
+};
 pub use scene::*;
 pub use scheme::*;
 pub use validate::{validate, wall_layers};

@@ -1,6 +1,6 @@
 //! Scheme presets: the numerical model, separate from the scene.
 
-use crate::families::DensityDiffusion;
+use crate::DensityDiffusionChoice;
 use serde::{Deserialize, Serialize};
 use sph_core::{Model, ParamError};
 use sph_diffusion::{AcousticDamper, DeltaSphViscosity, DensityFilter, Xsph};
@@ -90,9 +90,9 @@ pub struct SchemeSpec {
     #[serde(default)]
     pub delta_sph_viscosity: Option<DeltaSphViscosity>,
     /// Diffusion in the continuity equation, or EDAC's pressure equation (off when
-    /// absent).
-    #[serde(default)]
-    pub density_diffusion: Option<DensityDiffusion>,
+    /// absent); a built-in model or one registered by name ([`crate::registry`]).
+    #[serde(default, deserialize_with = "crate::registry::density_diffusion")]
+    pub density_diffusion: Option<DensityDiffusionChoice>,
     /// XSPH velocity correction (off when absent).
     #[serde(default)]
     pub xsph: Option<Xsph>,

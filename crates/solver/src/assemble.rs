@@ -7,7 +7,7 @@
 use crate::setup;
 use crate::slots::{DensityDiffusion, NumericalViscosity, StandardTerms};
 use sph_core::{Dim, Model};
-use sph_scene::{AdvectionForm, BodyForce, Scene, SchemeSpec};
+use sph_scene::{AdvectionForm, BodyForce, DensityDiffusionChoice, Scene, SchemeSpec};
 use sph_shifting::QuasiLagrangian;
 use sph_terms::{
     CentralForce, Continuity, Gravity, MorrisViscosity, PressureGradient, VelocityRelaxation,
@@ -24,11 +24,14 @@ pub fn standard_terms<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> StandardTer
         .map(NumericalViscosity::MonaghanGingold)
         .or(on(&scheme.delta_sph_viscosity).map(NumericalViscosity::DeltaSph))
         .or(on(&scheme.eddy_viscosity).map(NumericalViscosity::Les));
-    // The Riemann fluxes take the diffusion slot.
-    let diffusion = scheme
-        .riemann
-        .map(DensityDiffusion::Riemann)
-        .or(on(&scheme.density_diffusion));
+    // The Riemann fluxes take the diffusion slot; a registered model has a slot
+    // of its own.
+    let (builtin, registered) = match scheme.density_diffusion.as_ref().filter(|d| d.is_on()) {
+        Some(DensityDiffusionChoice::Builtin(d)) => (Some(*d), None),
+        Some(DensityDiffusionChoice::Registered(s)) => (None, Some(s.clone())),
+        None => (None, None),
+    };
+    let diffusion = scheme.riemann.map(DensityDiffusion::Riemann).or(builtin);
     let ale = scheme.shifting.as_ref().and_then(|s| match s.form {
         AdvectionForm::Plain => None,
         AdvectionForm::Consistent => Some(QuasiLagrangian { mass: false }),
@@ -47,6 +50,7 @@ pub fn standard_terms<D: Dim>(scene: &Scene, scheme: &SchemeSpec) -> StandardTer
             regularisation: scheme.viscous_regularisation,
         }),
         diffusion,
+        registered,
         xsph: on(&scheme.xsph),
         ale,
         damper: on(&scheme.acoustic_damper),

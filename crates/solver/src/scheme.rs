@@ -121,7 +121,7 @@ impl<X, I> Scheme<X, I> {
         eddy_viscosity: LesViscosity => |s, v| s.eddy_viscosity = Some(v));
     setter!(
         /// A density-diffusion model (or EDAC's pressure equation).
-        density_diffusion: DensityDiffusion => |s, v| s.density_diffusion = Some(v));
+        density_diffusion: DensityDiffusion => |s, v| s.density_diffusion = Some(v.into()));
     setter!(
         /// Riemann fluxes in place of the density diffusion.
         riemann: RiemannSph => |s, v| s.riemann = Some(v));

@@ -2,9 +2,11 @@
 //! fused pair loop is compiled for the active slots only (one instantiation per
 //! on/off shape), so a switched-off slot costs nothing in the loop; within a slot
 //! that is on, an enum of the family's models (`sph_scene::DensityDiffusion`,
-//! `sph_scene::NumericalViscosity`) selects the model.
+//! `sph_scene::NumericalViscosity`) selects the model. A density-diffusion
+//! model a program registered (`sph_scene::register_density_diffusion`) is not
+//! in the family's enum: it takes a shape of its own.
 
-use sph_core::{Dim, ShapeVisitor, Shaped};
+use sph_core::{Dim, ShapeVisitor, Shaped, SharedTerm};
 use sph_diffusion::{AcousticDamper, Xsph};
 pub use sph_scene::{DensityDiffusion, NumericalViscosity};
 use sph_shifting::QuasiLagrangian;
@@ -13,7 +15,7 @@ use sph_terms::{
 };
 
 /// The term set of the scheme presets.
-#[derive(Copy, Clone, Debug)]
+#[derive(Clone, Debug)]
 pub struct StandardTerms<D: Dim> {
     /// Continuity equation.
     pub continuity: Continuity,
@@ -25,6 +27,8 @@ pub struct StandardTerms<D: Dim> {
     pub laminar: Option<MorrisViscosity>,
     /// Density diffusion.
     pub diffusion: Option<DensityDiffusion>,
+    /// A registered density-diffusion model (in place of `diffusion`).
+    pub registered: Option<SharedTerm>,
     /// XSPH (one predicted branch per pair when off: not part of the shape).
     pub xsph: Option<Xsph>,
     /// Consistent quasi-Lagrangian / δ-ALE terms of shifted particles (a predicted
@@ -51,6 +55,7 @@ impl<D: Dim> StandardTerms<D> {
         Option<NumericalViscosity>,
         Option<MorrisViscosity>,
         Option<DensityDiffusion>,
+        &Option<SharedTerm>,
         (
             Option<Xsph>,
             Option<QuasiLagrangian>,
@@ -65,6 +70,7 @@ impl<D: Dim> StandardTerms<D> {
             self.numerical,
             self.laminar,
             self.diffusion,
+            &self.registered,
             (self.xsph, self.ale, self.damper),
             self.gravity,
             (self.central, self.relaxation),
@@ -84,6 +90,11 @@ impl<D: Dim> Shaped<D> for StandardTerms<D> {
         // Gravity, XSPH, the ALE terms and the acoustic damper share a tuple element:
         // each off slot is a predicted branch.
         let g = (self.gravity, self.xsph, self.ale, self.damper);
+        if let Some(r) = &self.registered {
+            // One shape for a registered model, whatever else is on (its own
+            // call per pair outweighs the predicted branches of the others).
+            return v.visit(&(c, p, self.numerical, self.laminar, r, g, cf));
+        }
         match (self.numerical, self.laminar, self.diffusion) {
             (None, None, None) => v.visit(&(c, p, g, cf)),
             (Some(a), None, None) => v.visit(&(c, p, a, g, cf)),

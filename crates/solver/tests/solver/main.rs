@@ -14,6 +14,7 @@ mod lost;
 mod overlap;
 mod packing;
 mod probes;
+mod registered;
 mod riemann;
 mod scatter;
 mod scheme;
