@@ -23,7 +23,8 @@ pub struct StandardTerms<D: Dim> {
     pub pressure: PressureGradient,
     /// Numerical viscosity.
     pub numerical: Option<NumericalViscosity>,
-    /// Laminar viscosity (when the scene's fluid is viscous).
+    /// Laminar viscosity (when the scene's fluid is viscous; a predicted branch
+    /// when off, like XSPH).
     pub laminar: Option<MorrisViscosity>,
     /// Density diffusion.
     pub diffusion: Option<DensityDiffusion>,
@@ -95,13 +96,16 @@ impl<D: Dim> Shaped<D> for StandardTerms<D> {
             // call per pair outweighs the predicted branches of the others).
             return v.visit(&(c, p, self.numerical, self.laminar, r, g, cf));
         }
-        match (self.numerical, self.laminar, self.diffusion) {
-            (None, None, None) => v.visit(&(c, p, g, cf)),
-            (Some(a), None, None) => v.visit(&(c, p, a, g, cf)),
-            (None, Some(l), None) => v.visit(&(c, p, l, g, cf)),
-            (Some(a), Some(l), None) => v.visit(&(c, p, a, l, g, cf)),
-            (None, None, Some(d)) => v.visit(&(c, p, d, g, cf)),
-            (Some(a), None, Some(d)) => {
+        // The laminar viscosity is a predicted branch too (off in the inviscid
+        // scenes), kept in its place before the diffusion so that the terms add
+        // up in the same order: four shapes instead of eight, each compiled for
+        // every dimension, kernel and evaluation mode.
+        let l = self.laminar;
+        match (self.numerical, self.diffusion) {
+            (None, None) => v.visit(&(c, p, l, g, cf)),
+            (Some(a), None) => v.visit(&(c, p, a, l, g, cf)),
+            (None, Some(d)) => v.visit(&(c, p, l, d, g, cf)),
+            (Some(a), Some(d)) => {
                 // The one-evaluation schemes of the common diffusion models get a pass
                 // compiled for their model (the Molteni scheme's pair pass took a
                 // fifth longer with the nine-model enum matched per pair); in the
@@ -109,21 +113,19 @@ impl<D: Dim> Shaped<D> for StandardTerms<D> {
                 if v.is_combined() {
                     match d {
                         DensityDiffusion::MolteniColagrossi(m) => {
-                            return v.visit_combined(&(c, p, a, m, g, cf))
+                            return v.visit_combined(&(c, p, a, l, m, g, cf))
                         }
                         DensityDiffusion::Ferrari(m) => {
-                            return v.visit_combined(&(c, p, a, m, g, cf))
+                            return v.visit_combined(&(c, p, a, l, m, g, cf))
                         }
                         DensityDiffusion::Fourtakas(m) | DensityDiffusion::FourtakasFull(m) => {
-                            return v.visit_combined(&(c, p, a, m, g, cf))
+                            return v.visit_combined(&(c, p, a, l, m, g, cf))
                         }
                         _ => {}
                     }
                 }
-                v.visit(&(c, p, a, d, g, cf))
+                v.visit(&(c, p, a, l, d, g, cf))
             }
-            (None, Some(l), Some(d)) => v.visit(&(c, p, l, d, g, cf)),
-            (Some(a), Some(l), Some(d)) => v.visit(&(c, p, a, l, d, g, cf)),
         }
     }
 }
