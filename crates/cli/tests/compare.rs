@@ -52,6 +52,17 @@ fn a_dam_break_comparison_writes_its_report_metrics_and_plots() {
         assert!(de < 0.0 && de > -0.5, "energy error {de}: {r}");
         assert!(r["steps"].as_u64().unwrap() > 0);
         assert!(r["cost_share"]["pairs"].as_f64().unwrap() > 0.0);
+        // The cost per simulated second is the loop's wall time over t_end.
+        let (wall, t) = (
+            r["wall_seconds"].as_f64().unwrap(),
+            r["t_reached"].as_f64().unwrap(),
+        );
+        let per_s = r["wall_seconds_per_simulated_second"].as_f64().unwrap();
+        assert!(t >= 0.75 - 1e-9, "{r}");
+        assert!(
+            per_s > 0.0 && (per_s - wall / t).abs() <= 1e-12 * per_s,
+            "{r}"
+        );
         // One knock-out share per optional term of the scheme, and no other.
         let terms: Vec<&String> = r["term_share"].as_object().unwrap().keys().collect();
         let viscosity = if r["scheme"] == "molteni" {

@@ -65,6 +65,12 @@ pub struct RunRow {
     pub wall_seconds: f64,
     /// particles × steps / wall seconds.
     pub particle_steps_per_second: f64,
+    /// Wall seconds of the time loop per simulated second: the cost of the
+    /// scheme at the flow's own time scale (schemes' time steps differ 3 ×, so
+    /// particle-steps per second alone does not compare them). 0 when nothing
+    /// was simulated.
+    #[serde(default)]
+    pub wall_seconds_per_simulated_second: f64,
     /// Threads the run used.
     pub threads: usize,
     /// `ok`, `unstable`, `interrupted` or `error`.
@@ -160,6 +166,7 @@ fn run_one(
         rhs_evaluations: 0,
         wall_seconds: 0.0,
         particle_steps_per_second: 0.0,
+        wall_seconds_per_simulated_second: 0.0,
         threads,
         status: "error".into(),
         reason: None,
@@ -171,6 +178,7 @@ fn run_one(
         cost_share: BTreeMap::new(),
         term_share: BTreeMap::new(),
     };
+    let t_start = resumed.as_ref().map_or(0.0, |(f, _)| f.checkpoint.time());
     let (checkpoint, rec) = match resumed {
         Some((file, rec)) => (Some(file.checkpoint), rec),
         None => (None, case.recorder()),
@@ -214,6 +222,9 @@ fn run_one(
     row.wall_seconds = o.wall_seconds;
     if o.wall_seconds > 0.0 {
         row.particle_steps_per_second = (r.particles.0 * o.steps) as f64 / o.wall_seconds;
+    }
+    if o.t > t_start {
+        row.wall_seconds_per_simulated_second = o.wall_seconds / (o.t - t_start);
     }
     row.status = match o.status {
         Status::Ok => "ok",

@@ -75,24 +75,25 @@ costs less than the noise (removing a term cannot make a step slower).\n\n";
 /// The Markdown table of every row.
 pub fn table(rows: &[RunRow], primary: &str) -> String {
     let metrics = metric_names(rows, primary);
-    let mut md = String::from("| scheme | dx | particles | steps | wall s | M particle-steps/s |");
+    let mut md = String::from("| scheme | dx | particles | steps | wall s | wall s per simulated s | M particle-steps/s |");
     for m in &metrics {
         let _ = write!(md, " {m} |");
     }
     md.push_str(" mass drift | energy error | noise index | cost split | term cost | status |\n|");
-    for _ in 0..(12 + metrics.len()) {
+    for _ in 0..(13 + metrics.len()) {
         md.push_str("---|");
     }
     md.push('\n');
     for r in rows {
         let _ = write!(
             md,
-            "| {} | {} | {} | {} | {:.1} | {:.2} |",
+            "| {} | {} | {} | {} | {:.1} | {:.1} | {:.2} |",
             r.scheme,
             Dx(r.dx),
             r.particles,
             r.steps,
             r.wall_seconds,
+            r.wall_seconds_per_simulated_second,
             r.particle_steps_per_second / 1e6
         );
         for m in &metrics {
