@@ -104,6 +104,51 @@ impl RunRow {
     pub fn ok(&self) -> bool {
         self.status == "ok"
     }
+
+    /// The figures of a finished (or stopped) run: sizes, steps, speed, cost per
+    /// simulated second from `t_start` (the checkpoint's time when resumed),
+    /// status, mass and the split of the time loop.
+    fn record(&mut self, r: &sph_solver::RunReport, t_start: f64) {
+        let o = &r.outcome;
+        self.particles = r.particles.0;
+        self.fluid_particles = r.particles.1;
+        self.steps = o.steps;
+        self.rhs_evaluations = r.evaluations;
+        self.wall_seconds = o.wall_seconds;
+        if o.wall_seconds > 0.0 {
+            self.particle_steps_per_second = (r.particles.0 * o.steps) as f64 / o.wall_seconds;
+        }
+        if o.t > t_start {
+            self.wall_seconds_per_simulated_second = o.wall_seconds / (o.t - t_start);
+        }
+        self.status = match o.status {
+            Status::Ok => "ok",
+            Status::Unstable => "unstable",
+            Status::Interrupted => "interrupted",
+        }
+        .into();
+        self.reason = o.reason.clone();
+        self.t_reached = o.t;
+        self.mass_drift = o.mass_drift();
+        self.lost_particles = o.lost.particles;
+        self.lost_out_of_band = o.lost.out_of_band;
+        let tm = &r.timers;
+        let phases = [
+            ("neighbours", tm.neighbours),
+            ("walls", tm.walls),
+            ("renormalisation", tm.renormalisation),
+            ("shifting", tm.shifting),
+            ("pairs", tm.pairs),
+            ("flow_bound", tm.flow_bound),
+        ];
+        for (name, d) in phases {
+            if o.wall_seconds > 0.0 && !d.is_zero() {
+                self.cost_share
+                    .insert(name.into(), d.as_secs_f64() / o.wall_seconds);
+            }
+        }
+    }
+
     /// A figure of the row by name (a metric, `energy_error` or `noise_index`).
     pub fn figure(&self, name: &str) -> Option<f64> {
         match name {
@@ -214,46 +259,9 @@ fn run_one(
             return row;
         }
     };
-    let o = &r.outcome;
-    row.particles = r.particles.0;
-    row.fluid_particles = r.particles.1;
-    row.steps = o.steps;
-    row.rhs_evaluations = r.evaluations;
-    row.wall_seconds = o.wall_seconds;
-    if o.wall_seconds > 0.0 {
-        row.particle_steps_per_second = (r.particles.0 * o.steps) as f64 / o.wall_seconds;
-    }
-    if o.t > t_start {
-        row.wall_seconds_per_simulated_second = o.wall_seconds / (o.t - t_start);
-    }
-    row.status = match o.status {
-        Status::Ok => "ok",
-        Status::Unstable => "unstable",
-        Status::Interrupted => "interrupted",
-    }
-    .into();
-    row.reason = o.reason.clone();
-    row.t_reached = o.t;
-    row.mass_drift = o.mass_drift();
-    row.lost_particles = o.lost.particles;
-    row.lost_out_of_band = o.lost.out_of_band;
-    let tm = &r.timers;
-    let phases = [
-        ("neighbours", tm.neighbours),
-        ("walls", tm.walls),
-        ("renormalisation", tm.renormalisation),
-        ("shifting", tm.shifting),
-        ("pairs", tm.pairs),
-        ("flow_bound", tm.flow_bound),
-    ];
-    for (name, d) in phases {
-        if o.wall_seconds > 0.0 && !d.is_zero() {
-            row.cost_share
-                .insert(name.into(), d.as_secs_f64() / o.wall_seconds);
-        }
-    }
+    row.record(&r, t_start);
     row.scores = case.score(&job.scene, &tracker.rec);
-    if let Some(k) = keep.filter(|_| o.status != Status::Interrupted) {
+    if let Some(k) = keep.filter(|_| r.outcome.status != Status::Interrupted) {
         if let Err(e) = k.save_row(job, &row) {
             eprintln!("warning: keeping the row of {}: {e}", job.scheme_name);
         }

@@ -4,8 +4,7 @@
 /// method delegating to the active variant (one predicted `match` per call): how
 /// a run-time slot selects one model of a family. Every variant's type
 /// implements [`crate::Model`]; attributes before the name (derives) and before
-/// each variant (serde's) are passed on; the enum derives `Clone` and `Debug`
-/// (`Copy` where the attributes ask for it).
+/// each variant (serde's) are passed on.
 ///
 /// ```ignore
 /// enum_term!(pub Diffusion { Molteni(MolteniColagrossi), Antuono(Antuono) });
@@ -14,7 +13,7 @@
 macro_rules! enum_term {
     ($(#[$m:meta])* $vis:vis $name:ident { $($(#[$vm:meta])* $var:ident($(#[$fm:meta])* $ty:ty)),+ $(,)? }) => {
         $(#[$m])*
-        #[derive(Clone, Debug)]
+        #[derive(Copy, Clone, Debug)]
         $vis enum $name {
             $($(#[$vm])* $var($(#[$fm])* $ty)),+
         }

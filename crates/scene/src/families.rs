@@ -18,7 +18,7 @@ use sph_terms::ArtificialViscosity;
 
 enum_term!(
     /// Diffusion in the continuity equation (or, for EDAC, the pressure equation).
-    #[derive(Copy, PartialEq, Serialize, Deserialize)]
+    #[derive(PartialEq, Serialize, Deserialize)]
     pub DensityDiffusion {
         /// Molteni & Colagrossi 2009.
         MolteniColagrossi(MolteniColagrossi),
@@ -48,7 +48,7 @@ enum_term!(
 
 enum_term!(
     /// Numerical viscosity in the momentum equation.
-    #[derive(Copy, PartialEq)]
+    #[derive(PartialEq)]
     pub NumericalViscosity {
         /// Monaghan–Gingold (approaching pairs only).
         MonaghanGingold(ArtificialViscosity),

@@ -10,7 +10,7 @@
 //! a [`sph_core::Model`], serde's `Deserialize`); this one call is its
 //! registration. The scheme then holds it as
 //! [`DensityDiffusionChoice::Registered`], and the solver runs it in a pair
-//! loop of its own: an out-of-line virtual call per pair and particle, where a
+//! loop of its own: a virtual call per pair and particle, where a
 //! built-in model is matched in the family's enum, whose loops it leaves as
 //! they are.
 
