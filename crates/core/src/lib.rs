@@ -2,6 +2,7 @@
 //! storage, equations of state, and the term traits through which every
 //! physical and numerical model plugs into the fused pair pass.
 
+pub mod boxed;
 mod compose;
 pub mod context;
 pub mod dim;
@@ -17,6 +18,7 @@ pub mod system;
 pub mod term;
 mod term_as;
 
+pub use boxed::BoxedTerms;
 pub use context::{BoundCoefficients, Context};
 pub use dim::{Dim, Matrix, Vector, D2, D3};
 pub use eos::{Eos, EquationOfState, LinearEos, TaitEos};

@@ -8,7 +8,7 @@
 use crate::common::eos;
 use glam::DVec2;
 use proptest::prelude::*;
-use sph_core::{EquationOfState, EvalMode, Kind, Shaped, System, D2};
+use sph_core::{BoxedTerms, EquationOfState, EvalMode, Kind, System, Term, D2};
 use sph_integrators::{AnyIntegrator, Integrator, IntegratorKind};
 use sph_kernels::{Kernel, WendlandC2};
 use sph_solver::{ParticleSet, SimConfig, Simulation};
@@ -63,12 +63,18 @@ fn config(periodic: bool) -> SimConfig<D2> {
     }
 }
 
-fn rates<T: Shaped<D2>>(
+fn rates(
     set: ParticleSet<D2>,
-    terms: T,
+    terms: impl Term<D2> + 'static,
     periodic: bool,
 ) -> (Vec<DVec2>, Vec<DVec2>, Vec<f64>, Vec<f64>) {
-    let mut sim = Simulation::new(set, WendlandC2::new(H, 2), terms, config(periodic)).unwrap();
+    let mut sim = Simulation::new(
+        set,
+        WendlandC2::new(H, 2),
+        BoxedTerms::new(terms),
+        config(periodic),
+    )
+    .unwrap();
     sim.evaluate(EvalMode::Combined);
     let f: Vec<DVec2> = sim
         .rates()
@@ -97,7 +103,7 @@ fn jitters(n: usize) -> impl Strategy<Value = Vec<(f64, f64, f64, f64, f64)>> {
     )
 }
 
-fn all_terms(form: PressureForm) -> impl Shaped<D2> {
+fn all_terms(form: PressureForm) -> impl Term<D2> + 'static {
     (
         Continuity,
         PressureGradient {
@@ -187,7 +193,7 @@ fn total_mass_is_exact_through_steps() {
         let mut sim = Simulation::new(
             set.clone(),
             WendlandC2::new(H, 2),
-            all_terms(PressureForm::Symmetric),
+            BoxedTerms::new(all_terms(PressureForm::Symmetric)),
             config(true),
         )
         .unwrap();

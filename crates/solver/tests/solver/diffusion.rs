@@ -43,7 +43,7 @@ fn green() -> Green {
 /// Σ V D = 0 to round-off, D ≠ 0 and no momentum change, for one model.
 /// Also checks that the term is frozen in RK4: in a split evaluation all of it
 /// lands in the diffusive part D.
-fn conserves<T: Shaped<D2>>(
+fn conserves<T: Shaped<D2> + 'static>(
     name: &str,
     set: ParticleSet<D2>,
     t: T,

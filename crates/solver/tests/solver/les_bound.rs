@@ -9,10 +9,11 @@
 //!   the harmonic mean of its pairs, 2·40/41 times the others' strain, not by 40.
 //! * A scheme without such a term has no bound.
 
+use crate::common::TestSim;
 use crate::shifting::{config, lattice, DX, H, N};
 use approx::assert_relative_eq;
 use glam::DVec2;
-use sph_core::{EvalMode, Shaped, System, D2};
+use sph_core::{BoxedTerms, EvalMode, System, Term, D2};
 use sph_kernels::{Kernel, WendlandC2};
 use sph_shifting::{LesDiffusion, LesViscosity};
 use sph_solver::Simulation;
@@ -37,12 +38,18 @@ fn diffusion() -> LesDiffusion {
 }
 
 /// A slab, periodic in x, in uniform shear, after one evaluation.
-fn sheared<T: Shaped<D2>>(terms: T) -> Simulation<D2, WendlandC2, T> {
+fn sheared(terms: impl Term<D2> + 'static) -> TestSim {
     let mut set = lattice(&[], ROWS, 0.0);
     for k in 0..set.len() {
         set.state.u[k] = DVec2::new(SHEAR * set.state.x[k].y, 0.0);
     }
-    let mut s = Simulation::new(set, WendlandC2::new(H, 2), terms, config(true, false)).unwrap();
+    let mut s = Simulation::new(
+        set,
+        WendlandC2::new(H, 2),
+        BoxedTerms::new(terms),
+        config(true, false),
+    )
+    .unwrap();
     s.evaluate(EvalMode::Combined);
     s
 }

@@ -5,6 +5,7 @@
 
 mod common;
 
+mod boxed;
 mod coincident;
 mod conservation;
 mod diffusion;

@@ -13,10 +13,10 @@
 //!   masses Σ m du/dt = −Σ u ṁ (ṁ the mass flux the scheme neglects), and = 0 in
 //!   a uniform flow.
 
-use crate::common::eos;
+use crate::common::{eos, TestSim};
 use glam::DVec2;
 use proptest::prelude::*;
-use sph_core::{EquationOfState, EvalMode, Kind, Shaped, System, D2};
+use sph_core::{BoxedTerms, EquationOfState, EvalMode, Kind, System, Term, D2};
 use sph_kernels::{Kernel, WendlandC2};
 use sph_shifting::{DeltaPlusParams, FreeSurfaceDetection, NearWalls, QuasiLagrangian};
 use sph_solver::{ParticleSet, ShiftingConfig, SimConfig, Simulation};
@@ -82,18 +82,24 @@ pub(crate) fn config(surface: bool, shifting: bool) -> SimConfig<D2> {
     }
 }
 
-fn sim<T: Shaped<D2>>(
+fn sim(
     s: ParticleSet<D2>,
-    terms: T,
+    terms: impl Term<D2> + 'static,
     surface: bool,
     shifting: bool,
-) -> Simulation<D2, WendlandC2, T> {
-    Simulation::new(s, WendlandC2::new(H, 2), terms, config(surface, shifting)).unwrap()
+) -> TestSim {
+    Simulation::new(
+        s,
+        WendlandC2::new(H, 2),
+        BoxedTerms::new(terms),
+        config(surface, shifting),
+    )
+    .unwrap()
 }
 
 /// Mean |Σ_j ∇W_ij V_j| h over particles: zero on a perfect lattice, the
 /// "concentration gradient" that shifting diffuses away.
-fn disorder<T: Shaped<D2>>(s: &Simulation<D2, WendlandC2, T>) -> f64 {
+fn disorder(s: &TestSim) -> f64 {
     let n = s.len();
     // n_i = −L_i Σ ∇W V_j from the renormalisation pre-pass; use |Σ ∇W V| directly.
     let k = WendlandC2::new(H, 2);
@@ -222,7 +228,7 @@ fn shifting_over_a_floor(near_walls: NearWalls) -> Vec<(f64, DVec2, DVec2)> {
         sh.params.near_walls = near_walls;
     }
     let k = WendlandC2::new(H, 2);
-    let mut s = Simulation::new(set, k, (Continuity,), config).unwrap();
+    let mut s = Simulation::new(set, k, BoxedTerms::new((Continuity,)), config).unwrap();
     s.evaluate(EvalMode::Combined);
     let wall_direction = |i: usize| {
         let mut g = DVec2::ZERO;

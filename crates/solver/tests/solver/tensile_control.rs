@@ -12,17 +12,17 @@
 //!   within the kernel support (checked against all pairs), with or without the
 //!   δ⁺ shifting in the scheme.
 
-use crate::common::eos;
+use crate::common::{eos, TestSim};
 use crate::shifting::{config, lattice, wave_jitter, DX, H, N};
 use glam::DVec2;
-use sph_core::{EquationOfState, EvalMode, Kind, System, D2};
+use sph_core::{BoxedTerms, EquationOfState, EvalMode, Kind, System};
 use sph_kernels::{Kernel, WendlandC2};
 use sph_solver::Simulation;
 use sph_terms::{Continuity, PressureForm, PressureGradient};
 
 const ROWS: usize = 20;
 
-type Sim = Simulation<D2, WendlandC2, (Continuity, PressureGradient)>;
+type Sim = TestSim;
 
 /// The slab at uniform pressure p after one evaluation, and the kernel support.
 fn slab(p: f64, form: PressureForm, control: bool, shifting: bool) -> (Sim, f64) {
@@ -43,7 +43,8 @@ fn slab(p: f64, form: PressureForm, control: bool, shifting: bool) -> (Sim, f64)
     );
     let kernel = WendlandC2::new(H, 2);
     let radius = kernel.radius();
-    let mut s = Simulation::new(set, kernel, terms, config(true, shifting)).unwrap();
+    let mut s =
+        Simulation::new(set, kernel, BoxedTerms::new(terms), config(true, shifting)).unwrap();
     s.evaluate(EvalMode::Combined);
     (s, radius)
 }

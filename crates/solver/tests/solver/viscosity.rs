@@ -9,7 +9,7 @@
 //! `Sum` regularisation every pair is weighted down by η²/(r² + η²) on top.
 
 use glam::DVec2;
-use sph_core::{Eos, EvalMode, Kind, LinearEos, System, D2};
+use sph_core::{BoxedTerms, Eos, EvalMode, Kind, LinearEos, System, D2};
 use sph_kernels::{Kernel, WendlandC2};
 use sph_solver::{ParticleSet, SimConfig, Simulation};
 use sph_terms::{MorrisViscosity, ViscousRegularisation};
@@ -49,7 +49,13 @@ fn lattice_symbol(nx: usize, regularisation: ViscousRegularisation) -> f64 {
         nu: NU,
         regularisation,
     };
-    let mut sim = Simulation::new(set, WendlandC2::new(2.0 * dx, 2), (term,), cfg).unwrap();
+    let mut sim = Simulation::new(
+        set,
+        WendlandC2::new(2.0 * dx, 2),
+        BoxedTerms::new((term,)),
+        cfg,
+    )
+    .unwrap();
     sim.evaluate(EvalMode::Combined);
     let (mut num, mut den) = (0.0, 0.0);
     for (r, u) in sim.rates().iter().zip(&sim.state.u) {

@@ -4,7 +4,7 @@
 
 use glam::DVec2;
 use proptest::prelude::*;
-use sph_core::{Eos, EquationOfState, EvalMode, Kind, LinearEos, Shaped, System, D2};
+use sph_core::{BoxedTerms, Eos, EquationOfState, EvalMode, Kind, LinearEos, System, Term, D2};
 use sph_kernels::{Kernel, WendlandC2};
 use sph_solver::{ParticleSet, SimConfig, Simulation};
 use sph_terms::{AdamiWall, WallSlip};
@@ -63,12 +63,12 @@ pub fn spacing(s: &ParticleSet<D2>) -> f64 {
 }
 
 /// Periodic in x (and in y without walls), or a free cloud when `free`.
-pub fn sim_in<T: Shaped<D2>>(
+pub fn sim_in(
     s: ParticleSet<D2>,
-    terms: T,
+    terms: impl Term<D2> + 'static,
     walls: bool,
     free: bool,
-) -> Simulation<D2, WendlandC2, T> {
+) -> TestSim {
     let cfg = SimConfig {
         min: [-0.2, -0.2, 0.0],
         max: [1.2, 1.2, 0.0],
@@ -82,7 +82,8 @@ pub fn sim_in<T: Shaped<D2>>(
         bounds: Default::default(),
     };
     if free {
-        let mut sim = Simulation::new(s, WendlandC2::new(H, 2), terms, cfg).unwrap();
+        let mut sim =
+            Simulation::new(s, WendlandC2::new(H, 2), BoxedTerms::new(terms), cfg).unwrap();
         sim.set_step(DT);
         sim.evaluate(EvalMode::Combined);
         return sim;
@@ -90,11 +91,7 @@ pub fn sim_in<T: Shaped<D2>>(
     sim(s, terms, walls)
 }
 
-pub fn sim<T: Shaped<D2>>(
-    s: ParticleSet<D2>,
-    terms: T,
-    walls: bool,
-) -> Simulation<D2, WendlandC2, T> {
+pub fn sim(s: ParticleSet<D2>, terms: impl Term<D2> + 'static, walls: bool) -> TestSim {
     let cfg = SimConfig {
         min: [0.0, -0.2, 0.0],
         max: [1.0, 1.2, 0.0],
@@ -121,7 +118,7 @@ pub fn sim<T: Shaped<D2>>(
             ..cfg
         }
     };
-    let mut sim = Simulation::new(s, WendlandC2::new(H, 2), terms, cfg).unwrap();
+    let mut sim = Simulation::new(s, WendlandC2::new(H, 2), BoxedTerms::new(terms), cfg).unwrap();
     sim.set_step(DT);
     sim.evaluate(EvalMode::Combined);
     sim
@@ -130,6 +127,11 @@ pub fn sim<T: Shaped<D2>>(
 pub fn jitter(n: usize) -> impl Strategy<Value = Vec<(f64, f64, f64)>> {
     prop::collection::vec((-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0), n * n)
 }
+
+/// The simulation of the tests' own term sets: boxed, so that every set shares
+/// one compiled solver (the test binary would otherwise compile the whole
+/// simulation again for each combination of terms).
+pub type TestSim = Simulation<D2, WendlandC2, BoxedTerms<D2>>;
 
 /// A simulation of the validation cases with the standard term slots.
 pub type CaseSim = Simulation<D2, WendlandC2, sph_solver::slots::StandardTerms<D2>>;
