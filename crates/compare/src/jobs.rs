@@ -29,11 +29,14 @@ pub struct Job {
 }
 
 impl Job {
-    /// The relative amount of work of the run, for the progress bar's ETA:
-    /// particles (∝ dx^−D) × steps (∝ t_end / (K_c dx), the acoustic step) × the
-    /// integrator's evaluations per step, up to a factor common to a case.
+    /// The estimated amount of work of the run, for the progress bar's ETA and
+    /// the order in which the runs start: particles (the domain's volume over
+    /// dx^D) × steps (t_end over the acoustic step K_c h / c0) × the
+    /// integrator's evaluations per step. Comparable across cases; the time-step
+    /// bounds of viscosity or diffusion, where they are tighter, are not counted.
     pub fn work(&self) -> f64 {
-        let d = self.scene.dimension as f64;
+        let s = &self.scene;
+        let d = s.dimension as f64;
         let kind = self.scheme.integrator;
         let evaluations =
             sph_integrators::AnyIntegrator::<sph_core::D2>::new(kind).evaluations_per_step();
@@ -42,7 +45,14 @@ impl Job {
             .time_step
             .courant
             .unwrap_or(kind.default_courant());
-        self.scene.t_end * self.scene.dx.powf(-(d + 1.0)) * evaluations as f64 / courant
+        let volume: f64 = (0..s.dimension)
+            .map(|a| match (s.domain.max.get(a), s.domain.min.get(a)) {
+                (Some(hi), Some(lo)) => (hi - lo).abs(),
+                _ => 1.0,
+            })
+            .product();
+        let c0 = s.fluid.sound_speed.c0();
+        volume * s.t_end * c0 * evaluations as f64 / (courant * s.h_over_dx * s.dx.powf(d + 1.0))
     }
 }
 
@@ -349,11 +359,43 @@ pub fn run_all_kept(
     show_progress: bool,
     runs: Option<&std::path::Path>,
 ) -> Vec<RunRow> {
+    let grid: Vec<(&Case, &Job)> = jobs.iter().map(|j| (case, j)).collect();
+    run_grid(&grid, parallel, threads, stop, show_progress, runs)
+}
+
+/// Runs the jobs of several cases as one grid, each job scored by its own case,
+/// `parallel` at a time with `threads` threads each; the rows in the order of
+/// `grid` (see [`run_all`]).
+pub fn run_cases(
+    grid: &[(&Case, &Job)],
+    parallel: usize,
+    threads: usize,
+    stop: Arc<AtomicBool>,
+    show_progress: bool,
+) -> Vec<RunRow> {
+    run_grid(grid, parallel, threads, stop, show_progress, None)
+}
+
+/// The grid of [`run_all_kept`] and [`run_cases`]: the runs start longest first
+/// (by [`Job::work`]), so that the last one to finish is a short one and no core
+/// waits long on it.
+fn run_grid(
+    grid: &[(&Case, &Job)],
+    parallel: usize,
+    threads: usize,
+    stop: Arc<AtomicBool>,
+    show_progress: bool,
+    runs: Option<&std::path::Path>,
+) -> Vec<RunRow> {
+    let jobs: Vec<&Job> = grid.iter().map(|(_, j)| *j).collect();
     let dirs: Vec<Option<RunDir>> = jobs
         .iter()
         .map(|j| runs.map(|r| RunDir::new(r, j)))
         .collect();
     let n = jobs.len();
+    let work: Vec<f64> = jobs.iter().map(|j| j.work()).collect();
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| work[b].total_cmp(&work[a]));
     let progress: Vec<AtomicU64> = (0..n).map(|_| AtomicU64::new(0)).collect();
     let running: Vec<AtomicBool> = (0..n).map(|_| AtomicBool::new(false)).collect();
     let rows: Mutex<Vec<Option<RunRow>>> = Mutex::new(vec![None; n]);
@@ -361,7 +403,6 @@ pub fn run_all_kept(
     let done = AtomicUsize::new(0);
     // Each run reports its progress in 1/1000 of its end time; the bar weighs it
     // by the run's share of the grid's work, so the ETA follows the work left.
-    let work: Vec<f64> = jobs.iter().map(Job::work).collect();
     let total: f64 = work.iter().sum::<f64>().max(f64::MIN_POSITIVE);
     let weight: Vec<f64> = work.iter().map(|w| w / total).collect();
     let bar = if show_progress {
@@ -378,19 +419,18 @@ pub fn run_all_kept(
     };
     std::thread::scope(|s| {
         for _ in 0..parallel.clamp(1, n.max(1)) {
-            s.spawn(|| loop {
-                let k = next.fetch_add(1, Ordering::Relaxed);
-                if k >= n {
-                    break;
+            s.spawn(|| {
+                while let Some(&k) = order.get(next.fetch_add(1, Ordering::Relaxed)) {
+                    running[k].store(true, Ordering::Relaxed);
+                    let keep = dirs[k].as_ref();
+                    let (case, job) = grid[k];
+                    let row = run_one(case, job, threads, stop.clone(), &progress[k], keep);
+                    running[k].store(false, Ordering::Relaxed);
+                    if let Ok(mut r) = rows.lock() {
+                        r[k] = Some(row);
+                    }
+                    done.fetch_add(1, Ordering::Relaxed);
                 }
-                running[k].store(true, Ordering::Relaxed);
-                let keep = dirs[k].as_ref();
-                let row = run_one(case, &jobs[k], threads, stop.clone(), &progress[k], keep);
-                running[k].store(false, Ordering::Relaxed);
-                if let Ok(mut r) = rows.lock() {
-                    r[k] = Some(row);
-                }
-                done.fetch_add(1, Ordering::Relaxed);
             });
         }
         while done.load(Ordering::Relaxed) < n {

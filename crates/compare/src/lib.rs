@@ -15,6 +15,6 @@ pub mod stability;
 pub mod validate;
 
 pub use cases::{Case, Curve, CurvePlot, Scores, Start};
-pub use jobs::{run_all, run_all_kept, time_terms, Job, RunRow};
+pub use jobs::{run_all, run_all_kept, run_cases, time_terms, Job, RunRow};
 pub use report::{pareto, table, write};
 pub use resume::RunDir;
