@@ -1,6 +1,7 @@
 //! The tank at rest (`validation/hydrostatic`), the test that tells the diffusion
 //! models apart near a free surface: run to t √(g/H) = 10 here (the validation
-//! study, `cargo run --release -p sph-solver --example hydrostatic_study`, runs to 50).
+//! study, `just study hydrostatic`, the `diffusion_study` example of
+//! `sph-compare`, runs to 50).
 //! Molteni–Colagrossi's term is inconsistent at the free surface and drains the
 //! bottom pressure; the consistent models (δ-SPH, Fourtakas, EDAC) hold it.
 
