@@ -143,7 +143,8 @@ pub fn validate(a: ValidateArgs) -> ExitCode {
     let cores = cores();
     let parallel = a.jobs.unwrap_or(cores).clamp(1, grid.len().max(1));
     let threads = (cores / parallel).max(1);
-    let mut rows = run_cases(&grid, parallel, threads, stop.flag.clone(), !a.quiet).into_iter();
+    let mut rows =
+        run_cases(&grid, parallel, threads, stop.flag.clone(), !a.quiet, None).into_iter();
     let mut verdicts: Vec<Verdict> = Vec::new();
     for p in &plans {
         let case_rows: Vec<RunRow> = rows.by_ref().take(p.jobs.len()).collect();

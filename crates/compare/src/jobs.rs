@@ -360,26 +360,15 @@ pub fn run_all_kept(
     runs: Option<&std::path::Path>,
 ) -> Vec<RunRow> {
     let grid: Vec<(&Case, &Job)> = jobs.iter().map(|j| (case, j)).collect();
-    run_grid(&grid, parallel, threads, stop, show_progress, runs)
+    run_cases(&grid, parallel, threads, stop, show_progress, runs)
 }
 
 /// Runs the jobs of several cases as one grid, each job scored by its own case,
-/// `parallel` at a time with `threads` threads each; the rows in the order of
-/// `grid` (see [`run_all`]).
+/// `parallel` at a time with `threads` threads each, keeping them in `runs` as
+/// [`run_all_kept`] does; the rows in the order of `grid`. The runs start
+/// longest first (by [`Job::work`]), so that the last one to finish is a short
+/// one and no core waits long on it.
 pub fn run_cases(
-    grid: &[(&Case, &Job)],
-    parallel: usize,
-    threads: usize,
-    stop: Arc<AtomicBool>,
-    show_progress: bool,
-) -> Vec<RunRow> {
-    run_grid(grid, parallel, threads, stop, show_progress, None)
-}
-
-/// The grid of [`run_all_kept`] and [`run_cases`]: the runs start longest first
-/// (by [`Job::work`]), so that the last one to finish is a short one and no core
-/// waits long on it.
-fn run_grid(
     grid: &[(&Case, &Job)],
     parallel: usize,
     threads: usize,
