@@ -54,7 +54,13 @@ struct Plan {
     checks: Vec<Check>,
     keys: Vec<(String, Vec<String>)>,
     jobs: Vec<Job>,
-    dx: f64,
+}
+
+impl Plan {
+    /// The spacing of the case's runs (every job of a plan has its level's).
+    fn case_dx(&self) -> f64 {
+        self.jobs.first().map_or(0.0, |j| j.scene.dx)
+    }
 }
 
 /// Reads the case `name`'s `validate.ron` and scene and builds its jobs at the
@@ -105,7 +111,6 @@ fn plan(name: &str, quick: bool) -> Result<Option<Plan>, ExitCode> {
         checks,
         keys,
         jobs,
-        dx: level.dx,
     }))
 }
 
@@ -138,7 +143,7 @@ pub fn validate(a: ValidateArgs) -> ExitCode {
         .flat_map(|p| p.jobs.iter().map(move |j| (&p.case, j)))
         .collect();
     for p in &plans {
-        eprintln!("{}: {} runs at dx = {}", p.name, p.jobs.len(), p.dx);
+        eprintln!("{}: {} runs at dx = {}", p.name, p.jobs.len(), p.case_dx());
     }
     let cores = cores();
     let parallel = a.jobs.unwrap_or(cores).clamp(1, grid.len().max(1));

@@ -376,77 +376,40 @@ pub fn run_cases(
     show_progress: bool,
     runs: Option<&std::path::Path>,
 ) -> Vec<RunRow> {
-    let jobs: Vec<&Job> = grid.iter().map(|(_, j)| *j).collect();
-    let dirs: Vec<Option<RunDir>> = jobs
+    let dirs: Vec<Option<RunDir>> = grid
         .iter()
-        .map(|j| runs.map(|r| RunDir::new(r, j)))
+        .map(|(_, j)| runs.map(|r| RunDir::new(r, j)))
         .collect();
-    let n = jobs.len();
-    let work: Vec<f64> = jobs.iter().map(|j| j.work()).collect();
+    let n = grid.len();
+    let work: Vec<f64> = grid.iter().map(|(_, j)| j.work()).collect();
     let mut order: Vec<usize> = (0..n).collect();
     order.sort_by(|&a, &b| work[b].total_cmp(&work[a]));
-    let progress: Vec<AtomicU64> = (0..n).map(|_| AtomicU64::new(0)).collect();
-    let running: Vec<AtomicBool> = (0..n).map(|_| AtomicBool::new(false)).collect();
+    let watch = Watch {
+        progress: (0..n).map(|_| AtomicU64::new(0)).collect(),
+        running: (0..n).map(|_| AtomicBool::new(false)).collect(),
+        done: AtomicUsize::new(0),
+    };
     let rows: Mutex<Vec<Option<RunRow>>> = Mutex::new(vec![None; n]);
     let next = AtomicUsize::new(0);
-    let done = AtomicUsize::new(0);
-    // Each run reports its progress in 1/1000 of its end time; the bar weighs it
-    // by the run's share of the grid's work, so the ETA follows the work left.
-    let total: f64 = work.iter().sum::<f64>().max(f64::MIN_POSITIVE);
-    let weight: Vec<f64> = work.iter().map(|w| w / total).collect();
-    let bar = if show_progress {
-        let b = ProgressBar::new(1_000_000);
-        b.set_style(
-            ProgressStyle::with_template(
-                "{spinner} [{elapsed_precise}] {wide_bar} {percent}% ETA {eta}\n{msg}",
-            )
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-        );
-        b
-    } else {
-        ProgressBar::hidden()
-    };
+    let bar = grid_bar(show_progress);
     std::thread::scope(|s| {
         for _ in 0..parallel.clamp(1, n.max(1)) {
             s.spawn(|| {
                 while let Some(&k) = order.get(next.fetch_add(1, Ordering::Relaxed)) {
-                    running[k].store(true, Ordering::Relaxed);
+                    watch.running[k].store(true, Ordering::Relaxed);
                     let keep = dirs[k].as_ref();
                     let (case, job) = grid[k];
-                    let row = run_one(case, job, threads, stop.clone(), &progress[k], keep);
-                    running[k].store(false, Ordering::Relaxed);
+                    let p = &watch.progress[k];
+                    let row = run_one(case, job, threads, stop.clone(), p, keep);
+                    watch.running[k].store(false, Ordering::Relaxed);
                     if let Ok(mut r) = rows.lock() {
                         r[k] = Some(row);
                     }
-                    done.fetch_add(1, Ordering::Relaxed);
+                    watch.done.fetch_add(1, Ordering::Relaxed);
                 }
             });
         }
-        while done.load(Ordering::Relaxed) < n {
-            let pos: f64 = progress
-                .iter()
-                .zip(&weight)
-                .map(|(p, w)| p.load(Ordering::Relaxed) as f64 * w)
-                .sum();
-            bar.set_position((pos * 1000.0) as u64);
-            let now: Vec<String> = (0..n)
-                .filter(|&k| running[k].load(Ordering::Relaxed))
-                .map(|k| {
-                    format!(
-                        "{} dx={} {:.0}%",
-                        jobs[k].scheme_name,
-                        crate::report::Dx(jobs[k].scene.dx),
-                        progress[k].load(Ordering::Relaxed) as f64 / 10.0
-                    )
-                })
-                .collect();
-            bar.set_message(format!(
-                "{}/{n} runs done; running: {}",
-                done.load(Ordering::Relaxed),
-                now.join(", ")
-            ));
-            std::thread::sleep(Duration::from_millis(200));
-        }
+        watch.show(&bar, grid, &work);
     });
     bar.finish_and_clear();
     rows.into_inner()
@@ -454,6 +417,65 @@ pub fn run_cases(
         .into_iter()
         .flatten()
         .collect()
+}
+
+/// The grid's progress bar (hidden unless `show`).
+fn grid_bar(show: bool) -> ProgressBar {
+    if !show {
+        return ProgressBar::hidden();
+    }
+    let b = ProgressBar::new(1_000_000);
+    b.set_style(
+        ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {wide_bar} {percent}% ETA {eta}\n{msg}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    b
+}
+
+/// What the runs of a grid report while they go: each run's progress in 1/1000
+/// of its end time, whether it is running, and how many are done.
+struct Watch {
+    progress: Vec<AtomicU64>,
+    running: Vec<AtomicBool>,
+    done: AtomicUsize,
+}
+
+impl Watch {
+    /// Updates `bar` every 200 ms until every run is done. A run's progress is
+    /// weighed by its share of the grid's `work`, so the ETA follows the work
+    /// left.
+    fn show(&self, bar: &ProgressBar, grid: &[(&Case, &Job)], work: &[f64]) {
+        let n = grid.len();
+        let total: f64 = work.iter().sum::<f64>().max(f64::MIN_POSITIVE);
+        while self.done.load(Ordering::Relaxed) < n {
+            let pos: f64 = self
+                .progress
+                .iter()
+                .zip(work)
+                .map(|(p, w)| p.load(Ordering::Relaxed) as f64 * w / total)
+                .sum();
+            bar.set_position((pos * 1000.0) as u64);
+            let now: Vec<String> = (0..n)
+                .filter(|&k| self.running[k].load(Ordering::Relaxed))
+                .map(|k| {
+                    format!(
+                        "{} dx={} {:.0}%",
+                        grid[k].1.scheme_name,
+                        crate::report::Dx(grid[k].1.scene.dx),
+                        self.progress[k].load(Ordering::Relaxed) as f64 / 10.0
+                    )
+                })
+                .collect();
+            bar.set_message(format!(
+                "{}/{n} runs done; running: {}",
+                self.done.load(Ordering::Relaxed),
+                now.join(", ")
+            ));
+            std::thread::sleep(Duration::from_millis(200));
+        }
+    }
 }
 
 #[cfg(test)]
