@@ -34,7 +34,7 @@ pub use probes::{hydrostatic_scales, wall_force, Diagnostics, HydrostaticScales,
 pub use recorder::{FluidFields, Recorder, RestFigures};
 pub use run::{PresetRun, Run, Stepper};
 pub use runner::{run, Observer, Outcome, RunSettings, SceneObserver, Snapshot, Status, TimeStep};
-pub use scheme::{IntegratorChoice, Own, Scheme, SchemeRun, WithTerms};
+pub use scheme::{IntegratorChoice, Own, Scheme, SchemeRun, UserTerms, WithTerms};
 pub use setup::ParticleSet;
 pub use simulation::{ShiftingConfig, SimConfig, Simulation, Timers};
 

@@ -187,7 +187,7 @@ impl<X, I> Scheme<X, I> {
     /// ready to step or to run (the scheme's kernel becomes `K`).
     pub fn build<D: Dim, K: Kernel>(&self, scene: &Scene) -> Result<SchemeRun<D, K, X, I>, String>
     where
-        X: Term<D> + Clone,
+        X: UserTerms<D>,
         I: IntegratorChoice<D>,
     {
         let mut spec = self.spec.clone();
@@ -199,10 +199,10 @@ impl<X, I> Scheme<X, I> {
                 spec.name, e.field, e.message
             ));
         }
-        let terms = WithTerms {
-            standard: crate::standard_terms::<D>(scene, &spec),
-            extra: self.extra.clone(),
-        };
+        let terms = self
+            .extra
+            .clone()
+            .added_to(crate::standard_terms::<D>(scene, &spec));
         Run::new(
             scene,
             &spec,
@@ -215,7 +215,39 @@ impl<X, I> Scheme<X, I> {
 
 /// The run [`Scheme::build`] gives: the scheme's terms with the user's, and its
 /// integrator.
-pub type SchemeRun<D, K, X, I> = Run<D, K, WithTerms<D, X>, <I as IntegratorChoice<D>>::Made>;
+pub type SchemeRun<D, K, X, I> =
+    Run<D, K, <X as UserTerms<D>>::Set, <I as IntegratorChoice<D>>::Made>;
+
+/// The terms a Rust user adds to a scheme ([`Scheme::term`]): none (`()`), or
+/// a chain of them (`((), A)`, `(((), A), B)`, …).
+pub trait UserTerms<D: Dim>: Clone {
+    /// The term set of the run. With no user term it is the preset set itself,
+    /// so that the run is the type `sph run` builds and its simulation is the
+    /// one compiled in this crate, not compiled again in the user's.
+    type Set: Shaped<D>;
+    /// The set of `standard` with these terms appended.
+    fn added_to(self, standard: StandardTerms<D>) -> Self::Set;
+}
+
+impl<D: Dim> UserTerms<D> for () {
+    type Set = StandardTerms<D>;
+    fn added_to(self, standard: StandardTerms<D>) -> StandardTerms<D> {
+        standard
+    }
+}
+
+impl<D: Dim, X: Clone, Y: Clone> UserTerms<D> for (X, Y)
+where
+    (X, Y): Term<D>,
+{
+    type Set = WithTerms<D, (X, Y)>;
+    fn added_to(self, standard: StandardTerms<D>) -> WithTerms<D, (X, Y)> {
+        WithTerms {
+            standard,
+            extra: self,
+        }
+    }
+}
 
 /// The preset term set with a user's terms added to it.
 #[derive(Clone, Debug)]
