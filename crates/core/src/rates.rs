@@ -44,6 +44,11 @@ pub struct RateArray<D: Dim> {
     stored: Evolved,
 }
 
+/// A per-chunk function of [`RateArray::max_over_chunks`]: chunk index, the
+/// chunk of q, the same chunk of d where there is one.
+pub type ChunkMax<'f, D> =
+    dyn Fn(usize, &mut RateChunk<'_, D>, Option<&mut RateChunk<'_, D>>) -> f64 + Sync + 'f;
+
 /// Mutable view of consecutive particles of a [`RateArray`] (see
 /// [`RateArray::par_chunks_mut`]).
 pub struct RateChunk<'a, D: Dim> {
@@ -200,6 +205,27 @@ impl<D: Dim> RateArray<D> {
                 dm,
                 stored,
             })
+    }
+
+    /// The largest of `one(c, q chunk c, d chunk c)` over the chunks of this
+    /// array and, where given, the same chunks of `d` (0 for an empty array),
+    /// in parallel. `one` is called through a pointer, once per chunk of
+    /// [`RATE_CHUNK`] particles, so that the pool's machinery is compiled once
+    /// per dimension rather than once per caller (a caller per term set).
+    pub fn max_over_chunks(&mut self, d: Option<&mut RateArray<D>>, one: &ChunkMax<'_, D>) -> f64 {
+        match d {
+            Some(d) => self
+                .par_chunks_mut()
+                .zip(d.par_chunks_mut())
+                .enumerate()
+                .map(|(c, (mut qc, mut dc))| one(c, &mut qc, Some(&mut dc)))
+                .reduce(|| 0.0, f64::max),
+            None => self
+                .par_chunks_mut()
+                .enumerate()
+                .map(|(c, mut qc)| one(c, &mut qc, None))
+                .reduce(|| 0.0, f64::max),
+        }
     }
 
     /// Applies the permutation `order` in place (see [`permute_in_place`]); an

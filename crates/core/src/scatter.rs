@@ -14,7 +14,6 @@ use crate::rates::{RateArray, SharedRates};
 use crate::rhs::{finish_particle, RatePair};
 use crate::state::Kind;
 use crate::term::{EvalMode, Fields, PairGeom, Term};
-use rayon::prelude::*;
 
 /// The pairs the fused pass ([`RhsScatter`]) visits from fluid particle i: the
 /// fluid j > i and every wall j (walls are never swept, so each pair is visited
@@ -177,17 +176,5 @@ pub fn finish_scatter<D: Dim, T: Term<D>>(
         }
         a2
     };
-    match d {
-        Some(d) => q
-            .par_chunks_mut()
-            .zip(d.par_chunks_mut())
-            .enumerate()
-            .map(|(c, (mut qc, mut dc))| one(c, &mut qc, Some(&mut dc)))
-            .reduce(|| 0.0, f64::max),
-        None => q
-            .par_chunks_mut()
-            .enumerate()
-            .map(|(c, mut qc)| one(c, &mut qc, None))
-            .reduce(|| 0.0, f64::max),
-    }
+    q.max_over_chunks(d, &one)
 }

@@ -83,6 +83,11 @@ pub struct State<D: Dim> {
     pub m: Vec<f64>,
 }
 
+/// The per-chunk function of [`State::for_each_chunk_with_snapshot`]: first
+/// index, the chunk of the state, the same chunk of the snapshot.
+pub type SnapshotChunk<'f, D> =
+    dyn Fn(usize, StateSliceMut<'_, D>, StateSliceMut<'_, D>) + Sync + 'f;
+
 /// Mutable view of a contiguous range of a [`State`].
 pub struct StateSliceMut<'a, D: Dim> {
     /// Positions.
@@ -118,6 +123,13 @@ impl<D: Dim> State<D> {
         self.rho.push(rho);
         self.p.push(p);
         self.m.push(m);
+    }
+
+    /// `f(first index, view)` for each chunk of [`CHUNK`] particles, in
+    /// parallel; `f` is called through a pointer, once per chunk (see
+    /// [`crate::par`]).
+    pub fn for_each_chunk(&mut self, f: &(dyn Fn(usize, StateSliceMut<'_, D>) + Sync)) {
+        self.par_chunks_mut().for_each(|(o, s)| f(o, s));
     }
 
     /// Parallel iterator over chunks of [`CHUNK`] particles: (first index, view).
@@ -160,10 +172,13 @@ impl<D: Dim> State<D> {
     /// chunk of snap)` is to write the whole snapshot chunk: an integrator takes
     /// its start-of-step snapshot in the sweep that advances the state, instead of
     /// a copy before it. Allocates only when a field grows.
-    pub fn for_each_chunk_with_snapshot<F>(&mut self, snap: &mut State<D>, ev: Evolved, f: F)
-    where
-        F: Fn(usize, StateSliceMut<'_, D>, StateSliceMut<'_, D>) + Sync,
-    {
+    /// `f` is called through a pointer, once per chunk (see [`crate::par`]).
+    pub fn for_each_chunk_with_snapshot(
+        &mut self,
+        snap: &mut State<D>,
+        ev: Evolved,
+        f: &SnapshotChunk<'_, D>,
+    ) {
         let n = self.len();
         let chunks = n.div_ceil(CHUNK);
         // A field outside `ev` holds one placeholder per chunk during the sweep

@@ -1,6 +1,5 @@
 //! The one state-update loop shared by every integrator.
 
-use rayon::prelude::*;
 use sph_core::state::StateSliceMut;
 use sph_core::{Dim, Eos, EquationOfState, Evolved, Parts, Rates, State};
 use std::ops::{Add, Mul};
@@ -21,7 +20,7 @@ where
         p: &base.p,
         m: &base.m,
     };
-    parts.state.par_chunks_mut().for_each(|(o, mut s)| {
+    parts.state.for_each_chunk(&|o, mut s| {
         for k in 0..s.x.len() {
             let i = o + k;
             if adv[i] {
@@ -42,7 +41,7 @@ where
     let (ev, adv, closure) = (parts.evolved, parts.advance, parts.closure);
     parts
         .state
-        .for_each_chunk_with_snapshot(start, ev, |o, mut s, w| {
+        .for_each_chunk_with_snapshot(start, ev, &|o, mut s, w| {
             w.x.copy_from_slice(s.x);
             w.u.copy_from_slice(s.u);
             for (w, s, on) in [
@@ -126,14 +125,13 @@ where
         T: Copy + Send + Add<Output = T> + Mul<f64, Output = T>,
         G: Fn(usize) -> T + Sync,
     {
-        v.par_iter_mut()
-            .enumerate()
-            .with_min_len(1024)
-            .for_each(|(i, x)| {
-                if adv[i] {
-                    *x = *x + f(i) * dt;
+        sph_core::par::for_each_chunk(v, 1024, &|o, chunk| {
+            for (k, x) in chunk.iter_mut().enumerate() {
+                if adv[o + k] {
+                    *x = *x + f(o + k) * dt;
                 }
-            });
+            }
+        });
     }
     axpy(&mut acc.x, adv, dt, |i| rate(i).dx);
     axpy(&mut acc.u, adv, dt, |i| rate(i).du);

@@ -238,7 +238,7 @@ fn fill<D: Dim, E: Entry, F: Fn(usize, usize) -> bool + Sync>(
     list: &mut [E],
     shift: &mut [u8],
 ) {
-    if hi - lo <= 512 {
+    let leaf = |lo: usize, hi: usize, list: &mut [E], shift: &mut [u8]| {
         let base = cl.verlet.start[lo] as usize;
         for i in lo..hi {
             let mut k = cl.verlet.start[i] as usize - base;
@@ -251,10 +251,33 @@ fn fill<D: Dim, E: Entry, F: Fn(usize, usize) -> bool + Sync>(
                 k += 1;
             });
         }
+    };
+    split_range(&cl.verlet.start, lo, hi, list, shift, &leaf);
+}
+
+/// The fill of particles lo..hi in [`fill`], into its regions of the list and
+/// the shifts.
+type RangeLeaf<'f, E> = dyn Fn(usize, usize, &mut [E], &mut [u8]) + Sync + 'f;
+
+/// Splits lo..hi in halves over rayon down to ranges of 512 particles, each
+/// handed to `leaf` with its region of `list` and `shift` (`start` the list's
+/// offsets). The leaf, generic over the list's filter, is called through a
+/// pointer, so that this recursion and its rayon joins are compiled once per
+/// entry type (see [`sph_core::par`]).
+fn split_range<E: Entry>(
+    start: &[u32],
+    lo: usize,
+    hi: usize,
+    list: &mut [E],
+    shift: &mut [u8],
+    leaf: &RangeLeaf<'_, E>,
+) {
+    if hi - lo <= 512 {
+        leaf(lo, hi, list, shift);
         return;
     }
     let mid = (lo + hi) / 2;
-    let split = (cl.verlet.start[mid] - cl.verlet.start[lo]) as usize;
+    let split = (start[mid] - start[lo]) as usize;
     let (l1, l2) = list.split_at_mut(split);
     let (s1, s2) = if shift.is_empty() {
         (&mut [][..], &mut [][..])
@@ -262,8 +285,8 @@ fn fill<D: Dim, E: Entry, F: Fn(usize, usize) -> bool + Sync>(
         shift.split_at_mut(split)
     };
     rayon::join(
-        || fill(cl, x, reach, keep, lo, mid, l1, s1),
-        || fill(cl, x, reach, keep, mid, hi, l2, s2),
+        || split_range(start, lo, mid, l1, s1, leaf),
+        || split_range(start, mid, hi, l2, s2, leaf),
     );
 }
 
@@ -356,6 +379,7 @@ impl<'a> Counts<'a> {
 /// largest |j − i| and the largest ring distance min(|j − i|, n − |j − i|) (n
 /// particles: the spread of a periodic set once its index range is closed into
 /// a ring). `list` and `shift` start at `parts[0].base`.
+#[allow(clippy::too_many_arguments)]
 fn fill_parts<D: Dim, E: Entry, F: Fn(usize, usize) -> bool + Sync>(
     cl: &CellList<D>,
     x: &[D::V],
@@ -366,10 +390,7 @@ fn fill_parts<D: Dim, E: Entry, F: Fn(usize, usize) -> bool + Sync>(
     shift: &mut [u8],
     out: Counts<'_>,
 ) -> (usize, usize) {
-    if parts.is_empty() {
-        return (0, 0);
-    }
-    if let [p] = parts {
+    let leaf = |p: &mut ListPart, list: &mut [E], shift: &mut [u8], out: Counts<'_>| {
         let n = x.len();
         let (cap, mut k, mut far, mut ring) = (p.cap, 0usize, 0usize, 0usize);
         for i in p.first..p.end {
@@ -395,7 +416,30 @@ fn fill_parts<D: Dim, E: Entry, F: Fn(usize, usize) -> bool + Sync>(
             out.hi[i - p.first] = top as u32;
         }
         p.used = k;
-        return (far, ring);
+        (far, ring)
+    };
+    split_parts(parts, list, shift, out, &leaf)
+}
+
+/// The sweep of one part in [`fill_parts`]: its part, its regions of the list
+/// and the shifts, its particles' counts; (largest |j − i|, largest ring distance).
+type PartLeaf<'f, E> =
+    dyn Fn(&mut ListPart, &mut [E], &mut [u8], Counts<'_>) -> (usize, usize) + Sync + 'f;
+
+/// Splits the parts in halves over rayon down to single parts, each handed to
+/// `leaf` (called through a pointer, as in [`split_range`]).
+fn split_parts<E: Entry>(
+    parts: &mut [ListPart],
+    list: &mut [E],
+    shift: &mut [u8],
+    out: Counts<'_>,
+    leaf: &PartLeaf<'_, E>,
+) -> (usize, usize) {
+    if parts.is_empty() {
+        return (0, 0);
+    }
+    if let [p] = parts {
+        return leaf(p, list, shift, out);
     }
     let mid = parts.len() / 2;
     let split = parts[mid].base - parts[0].base;
@@ -409,8 +453,8 @@ fn fill_parts<D: Dim, E: Entry, F: Fn(usize, usize) -> bool + Sync>(
         shift.split_at_mut(split)
     };
     let (a, b) = rayon::join(
-        || fill_parts(cl, x, reach, keep, p1, l1, s1, o1),
-        || fill_parts(cl, x, reach, keep, p2, l2, s2, o2),
+        || split_parts(p1, l1, s1, o1, leaf),
+        || split_parts(p2, l2, s2, o2, leaf),
     );
     (a.0.max(b.0), a.1.max(b.1))
 }

@@ -118,10 +118,11 @@ impl<D: Dim> CellList<D> {
         start: usize,
         out: &mut [P::Out],
     ) {
-        out.par_iter_mut()
-            .enumerate()
-            .with_min_len(MIN_LEN)
-            .for_each(|(k, o)| self.gather(kernel, f, pass, start + k, o));
+        sph_core::par::for_each_chunk(out, MIN_LEN, &|o, chunk| {
+            for (k, out) in chunk.iter_mut().enumerate() {
+                self.gather(kernel, f, pass, start + o + k, out);
+            }
+        });
     }
 
     /// [`CellList::run_pass`] for the particles listed in `out` alone: for
@@ -249,11 +250,11 @@ impl<D: Dim> CellList<D> {
         match &*self.current_plan(n) {
             Plan::Serial => self.scatter_range(kernel, f, pass, 0, n),
             Plan::Linear(plan) => {
-                self.phase(plan.parts(), |p| {
+                self.phase(plan.parts(), &|p| {
                     let r = plan.first(p);
                     self.scatter_range(kernel, f, pass, r.start, r.end);
                 });
-                self.phase(plan.groups(), |g| {
+                self.phase(plan.groups(), &|g| {
                     for r in plan.seams(g) {
                         self.scatter_range(kernel, f, pass, r.start, r.end);
                     }
@@ -261,7 +262,7 @@ impl<D: Dim> CellList<D> {
             }
             Plan::Colour(plan) => {
                 for c in 0..2 {
-                    self.phase((plan.parts() - c).div_ceil(2), |k| {
+                    self.phase((plan.parts() - c).div_ceil(2), &|k| {
                         let r = plan.part(2 * k + c);
                         self.scatter_range(kernel, f, pass, r.start, r.end);
                     });
@@ -283,10 +284,10 @@ impl<D: Dim> CellList<D> {
                         *c = n * p / parts;
                     }
                 }
-                self.phase(parts, |p| {
+                self.phase(parts, &|p| {
                     self.scatter_range(kernel, f, pass, cut[p] + b, cut[p + 1] - b);
                 });
-                self.phase(parts, |p| {
+                self.phase(parts, &|p| {
                     if p == 0 {
                         self.scatter_range(kernel, f, pass, n - b, n);
                         self.scatter_range(kernel, f, pass, 0, b);
@@ -301,7 +302,11 @@ impl<D: Dim> CellList<D> {
     /// One phase of a parallel scatter pass: `task(k)` for k < `tasks`, in
     /// parallel, the tasks' own time and the phase's time on all the pool's
     /// threads added to [`CellList::scatter_times`].
-    fn phase(&self, tasks: usize, task: impl Fn(usize) + Sync) {
+    ///
+    /// The task is called through a pointer (once per task, each a range of
+    /// particles), so that the thread pool's machinery is compiled once, not
+    /// once per pass and phase.
+    fn phase(&self, tasks: usize, task: &(dyn Fn(usize) + Sync)) {
         if tasks == 0 {
             return;
         }
@@ -556,12 +561,12 @@ mod tests {
         let list = empty_list();
         let nap = || std::thread::sleep(Duration::from_millis(30));
         let t0 = list.scatter_times();
-        pool.install(|| list.phase(1, |_| nap()));
+        pool.install(|| list.phase(1, &|_| nap()));
         let t1 = list.scatter_times();
         let one = t1.waiting_since(t0).unwrap();
         assert!(one > 0.45 && one < 0.7, "one task: {one}");
         assert!(t1.busy - t0.busy >= Duration::from_millis(30));
-        pool.install(|| list.phase(2, |_| nap()));
+        pool.install(|| list.phase(2, &|_| nap()));
         let two = list.scatter_times().waiting_since(t1).unwrap();
         assert!(two < 0.2, "two tasks: {two}");
         // The copy of a list counts on from its totals; nothing ran since.
