@@ -59,9 +59,28 @@ pub fn accuracy_vs_cost(
     );
     let y = Axis::new(y_label, padded(y0, y1), true);
     let size = (1200, 800);
-    let root = BitMapBackend::new(path, size).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
-    let mut chart = ChartBuilder::on(&root)
+    let mut taken = super::png(path, size, |root| draw_cost(root, title, pts, &x, &y))?;
+    let labels = taken.split_off(pts.len());
+    Ok(CostFigure {
+        size,
+        x,
+        y,
+        markers: taken,
+        labels,
+    })
+}
+
+/// Draws the figure of [`accuracy_vs_cost`] on `root`; returns the boxes of the
+/// markers, then of the labels, in pixels.
+fn draw_cost(
+    root: &super::Canvas<'_>,
+    title: &str,
+    pts: &[CostPoint],
+    x: &Axis,
+    y: &Axis,
+) -> Result<Vec<Rect>, String> {
+    let tr = |p: &CostPoint| (p.cost.max(1e-6).log10(), p.error.max(1e-300).log10());
+    let mut chart = ChartBuilder::on(root)
         .caption(title, ("sans-serif", 28))
         .margin(15)
         .x_label_area_size(50)
@@ -125,15 +144,7 @@ pub fn accuracy_vs_cost(
         .position(SeriesLabelPosition::UpperRight)
         .draw()
         .map_err(err)?;
-    root.present().map_err(err)?;
-    let labels = taken.split_off(pts.len());
-    Ok(CostFigure {
-        size,
-        x,
-        y,
-        markers: taken,
-        labels,
-    })
+    Ok(taken)
 }
 
 /// The box a marker of the accuracy-versus-cost plot covers, centred at `at`.

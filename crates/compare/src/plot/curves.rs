@@ -264,9 +264,7 @@ pub fn curves(
 
 /// Draws a figure.
 pub fn render(path: &Path, fig: &CurveFigure) -> Result<(), String> {
-    let root = BitMapBackend::new(path, fig.size).into_drawing_area();
-    draw(&root, fig)?;
-    root.present().map_err(err)
+    super::png(path, fig.size, |root| draw(root, fig).map(|_| ()))
 }
 
 /// Draws a figure on `root`; returns each panel's plotting area in pixels.

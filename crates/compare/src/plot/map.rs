@@ -41,8 +41,24 @@ pub fn stability_map(path: &Path, title: &str, panels: &[MapPanel]) -> Result<()
     let w = label_w + cols as i32 * cell_w + panels.len() as i32 * gap + 20;
     let w = w.max(LEGEND_WIDTH);
     let h = top + rows as i32 * cell_h + 40 + LEGEND_HEIGHT;
-    let root = BitMapBackend::new(path, (w as u32, h as u32)).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
+    super::png(path, (w as u32, h as u32), |root| {
+        draw_map(
+            root,
+            title,
+            panels,
+            (rows, label_w, cell_w, cell_h, top, gap),
+        )
+    })
+}
+
+/// Draws the map of [`stability_map`] on `root` (rows, then the layout in pixels:
+/// label width, cell width and height, top margin, gap between panels).
+fn draw_map(
+    root: &super::Canvas<'_>,
+    title: &str,
+    panels: &[MapPanel],
+    (rows, label_w, cell_w, cell_h, top, gap): (usize, i32, i32, i32, i32, i32),
+) -> Result<(), String> {
     let text = |s: &str, size: i32, x: i32, y: i32| {
         Text::new(
             s.to_string(),
@@ -113,7 +129,7 @@ pub fn stability_map(path: &Path, title: &str, panels: &[MapPanel]) -> Result<()
         root.draw(&text(label, 14, kx + 38, y + 2)).map_err(err)?;
         kx += 38 + 10 + 8 * label.chars().count() as i32;
     }
-    root.present().map_err(err)
+    Ok(())
 }
 
 /// Room the colour legend of the stability map takes.

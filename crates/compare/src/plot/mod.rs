@@ -15,7 +15,9 @@ pub use cost::{accuracy_vs_cost, CostFigure, CostPoint};
 pub use curves::{curve_figure, curves, CurveFigure, Layout, OVERLAY_MAX};
 pub use map::{stability_map, MapPanel};
 
+use plotters::coord::Shift;
 use plotters::prelude::*;
+use std::path::Path;
 use std::sync::Once;
 
 /// A box in pixels: (left, top, right, bottom).
@@ -33,6 +35,36 @@ fn font() {
 
 fn err(e: impl std::fmt::Display) -> String {
     e.to_string()
+}
+
+/// A drawing area over an RGB bitmap in memory.
+pub type Canvas<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
+
+/// Draws with `draw` on a white canvas of `size` pixels and writes it to
+/// `path` as an 8-bit RGB PNG (the `png` crate's encoder, so that plotters
+/// needs no image library); returns what `draw` returns.
+pub fn png<T>(
+    path: &Path,
+    size: (u32, u32),
+    draw: impl FnOnce(&Canvas<'_>) -> Result<T, String>,
+) -> Result<T, String> {
+    let (w, h) = size;
+    let mut rgb = vec![0u8; w as usize * h as usize * 3];
+    let out = {
+        let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let out = draw(&root)?;
+        root.present().map_err(err)?;
+        out
+    };
+    let at = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let file = std::fs::File::create(path).map_err(|e| at(&e))?;
+    let mut enc = ::png::Encoder::new(std::io::BufWriter::new(file), w, h);
+    enc.set_color(::png::ColorType::Rgb);
+    enc.set_depth(::png::BitDepth::Eight);
+    let mut writer = enc.write_header().map_err(|e| at(&e))?;
+    writer.write_image_data(&rgb).map_err(|e| at(&e))?;
+    writer.finish().map_err(|e| at(&e)).map(|()| out)
 }
 
 /// Sixteen colours that stay apart on white (Tableau 10, then darker tones).
