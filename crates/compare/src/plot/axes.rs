@@ -119,7 +119,9 @@ pub fn linear_ticks(lo: f64, hi: f64, target: usize) -> Vec<f64> {
 
 /// Ticks of a logarithmic axis over [lo, hi] (log10 units): every decade
 /// (every other one beyond eight decades), with 2 and 5 between them over
-/// fewer than three decades, and 1 to 9 over less than one.
+/// fewer than three decades, and 1 to 9 over less than one; over a span so
+/// short that fewer than two of those fall in it (figures that agree to a few
+/// per cent), the nice linear ticks of the values.
 pub fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
     if hi <= lo || !lo.is_finite() || !hi.is_finite() {
         return vec![];
@@ -144,6 +146,10 @@ pub fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
                 out.push(v);
             }
         }
+    }
+    if out.len() < 2 {
+        let (a, b) = (10f64.powf(lo), 10f64.powf(hi));
+        out = linear_ticks(a, b, 5).into_iter().map(f64::log10).collect();
     }
     out
 }
@@ -323,6 +329,22 @@ mod tests {
         assert_eq!(linear_ticks(-0.13, 0.87, 4), [0.0, 0.5]);
         assert_eq!(linear_ticks(0.0, 1.0, 5)[3], 0.6);
         assert_eq!(linear_ticks(3.0, 3.0, 5), Vec::<f64>::new());
+    }
+
+    #[test]
+    fn a_log_axis_over_a_few_per_cent_has_linear_ticks_inside_it() {
+        // 4.12e-4 .. 4.62e-4: no 1..9 × 10^k inside.
+        let (lo, hi) = (4.12e-4f64.log10(), 4.62e-4f64.log10());
+        let t = log_ticks(lo, hi);
+        assert!(t.len() >= 2, "{t:?}");
+        assert!(t.iter().all(|&v| v >= lo - 1e-12 && v <= hi + 1e-12));
+        let labels: Vec<String> = t
+            .iter()
+            .map(|&v| value_label(10f64.powf(v), None))
+            .collect();
+        let mut unique = labels.clone();
+        unique.dedup();
+        assert_eq!(unique, labels, "distinct labels");
     }
 
     #[test]
