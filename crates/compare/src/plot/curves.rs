@@ -267,13 +267,13 @@ pub fn render(path: &Path, fig: &CurveFigure) -> Result<(), String> {
     super::png(path, fig.size, |root| draw(root, fig).map(|_| ()))
 }
 
-/// Draws a figure on `root`; returns each panel's plotting area in pixels.
+/// Draws a figure on `root` (filled white by the caller); returns each
+/// panel's plotting area in pixels.
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, plotters::coord::Shift>,
     fig: &CurveFigure,
 ) -> Result<Vec<Rect>, String> {
     font();
-    root.fill(&WHITE).map_err(err)?;
     let titled = root.titled(&fig.title, ("sans-serif", 28)).map_err(err)?;
     let grid = fig.layout == Layout::Grid;
     let body = if grid {
@@ -529,6 +529,7 @@ mod tests {
         let mut buf = vec![0u8; (w * h * 3) as usize];
         let boxes = {
             let root = BitMapBackend::with_buffer(&mut buf, fig.size).into_drawing_area();
+            root.fill(&WHITE).unwrap();
             let boxes = draw(&root, &fig).unwrap();
             root.present().unwrap();
             boxes
