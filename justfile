@@ -44,9 +44,9 @@ bench-scaling:
 
 # criterion micro-benchmarks: kernel, neighbour search, fused pair pass
 micro-bench:
-    cargo bench -p sph-kernels --bench kernel
-    cargo bench -p sph-neighbours --bench neighbour_search
-    cargo bench -p sph-solver --bench pair_pass
+    cargo bench -p sph-benches --bench kernel
+    cargo bench -p sph-benches --bench neighbour_search
+    cargo bench -p sph-benches --bench pair_pass
 
 # PySPH's dam_break_2d and ours side by side, 1 thread (installs PySPH in out/peers/venv)
 peers *ARGS:

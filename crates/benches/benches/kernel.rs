@@ -1,7 +1,7 @@
 //! Kernel evaluation: W(r) and (dW/dr)/r, as the pair pass calls them once per
 //! pair, for each kernel in 2D over radii spread across the support.
 //!
-//! `cargo bench -p sph-kernels --bench kernel`
+//! `cargo bench -p sph-benches --bench kernel`
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use sph_kernels::{CubicSpline, Kernel, QuinticSpline, WendlandC2, WendlandC4};

@@ -4,7 +4,7 @@
 //! the Verlet-list build (full, and half: each pair once, as the fused pass of a
 //! fluid-only set visits it), and one sweep over the list.
 //!
-//! `cargo bench -p sph-neighbours --bench neighbour_search`
+//! `cargo bench -p sph-benches --bench neighbour_search`
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use glam::DVec2;

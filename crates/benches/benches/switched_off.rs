@@ -3,7 +3,7 @@
 //! its enum slot) against a hand-written tuple of exactly the active terms, on the
 //! same dam break (density diffusion is off too).
 //!
-//! `cargo bench -p sph-solver --bench switched_off`
+//! `cargo bench -p sph-benches --bench switched_off`
 
 use sph_core::{Shaped, System, D2};
 use sph_integrators::{AnyIntegrator, Integrator, IntegratorKind};

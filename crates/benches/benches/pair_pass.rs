@@ -5,7 +5,7 @@
 //! evaluation, and one whole right-hand-side evaluation (wall, renormalisation and shifting
 //! pre-passes included).
 //!
-//! `cargo bench -p sph-solver --bench pair_pass`
+//! `cargo bench -p sph-benches --bench pair_pass`
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use sph_core::{EvalMode, System, D2};
