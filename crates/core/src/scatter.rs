@@ -32,7 +32,10 @@ pub trait PairScatter<D: Dim>: Sync {
     fn sweeps(&self, f: &Fields<'_, D>, i: usize) -> bool;
     /// Whether the pair (i, j) is visited from i (default: j > i, so that each
     /// pair is visited once). A pass may visit a pair with j < i from i where
-    /// j is never swept, provided [`PairScatter::flush`] does not write to j.
+    /// j is never swept, provided [`PairScatter::flush`] does not write to j;
+    /// it never visits a pair (i, j < i) where it sweeps j (that pair is
+    /// visited from j), and the pair loop skips such entries where they lead
+    /// i's list (`CellList::run_pair_scatter`).
     #[inline(always)]
     fn visits(&self, _f: &Fields<'_, D>, i: usize, j: usize) -> bool {
         j > i

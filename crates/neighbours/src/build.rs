@@ -11,7 +11,7 @@ impl<D: Dim> CellList<D> {
     /// `swept` marks for the scatter pass), keeping the pairs `keep` accepts:
     /// one sweep of the cells into the layout of the build before when every
     /// part fits and the entry kind stays, else a count then a fill.
-    pub(crate) fn build_filtered<S, F>(&mut self, x: &[D::V], swept: &S, keep: &F)
+    pub(crate) fn build_filtered<S, F>(&mut self, x: &[D::V], swept: &S, keep: &F, half: bool)
     where
         S: Fn(usize) -> bool + Sync,
         F: Fn(usize, usize) -> bool + Sync,
@@ -53,6 +53,8 @@ impl<D: Dim> CellList<D> {
         self.verlet.max_offset = max_offset;
         self.verlet.ring_offset = ring_offset;
         self.verlet.valid = true;
+        self.verlet.half = half;
+        self.fill_below(swept);
         crate::pass::fill_swept(
             &self.verlet.start,
             swept,

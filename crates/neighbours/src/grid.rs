@@ -240,6 +240,9 @@ pub(crate) struct ScatterState {
     /// Running sum of the list entries of the swept particles at the start of
     /// each block of 64 particles, and at n.
     pub(crate) swept_blocks: Vec<u32>,
+    /// Per particle, the leading entries of its list that a scatter pass never
+    /// visits: swept neighbours j < i ([`CellList::fill_below`]).
+    pub(crate) below: Vec<u32>,
     /// Time of the parallel scatter phases ([`CellList::scatter_times`]).
     pub(crate) clock: crate::clock::ScatterClock,
 }

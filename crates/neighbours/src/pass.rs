@@ -53,7 +53,11 @@ impl Prefix for Work<'_> {
 }
 
 /// The bits and block sums of [`Work`] for the list with entry starts `start`
-/// and the particles `swept` selects.
+/// and the particles `swept` selects. The work of a particle is taken as all
+/// its entries, the leading ones a scatter pass skips included
+/// (`CellList::fill_below`): cutting by the entries it reads balanced two
+/// threads no better (δ⁺ dam break), and moved the cuts, hence the order of
+/// the additions into each particle.
 pub(crate) fn fill_swept(
     start: &[u32],
     swept: impl Fn(usize) -> bool,
@@ -247,16 +251,21 @@ impl<D: Dim> CellList<D> {
             "the scatter pass needs the current Verlet list of the set"
         );
         let n = f.x.len();
+        // The leading entries j < i of a swept i that are swept themselves are
+        // pairs the pass visits from j (PairScatter::visits): skipped where the
+        // pass sweeps every particle the list counts as swept.
+        let skip = self.may_skip_below(|i| pass.sweeps(f, i));
+        let range = |lo: usize, hi: usize| self.scatter_range(kernel, f, pass, lo, hi, skip);
         match &*self.current_plan(n) {
-            Plan::Serial => self.scatter_range(kernel, f, pass, 0, n),
+            Plan::Serial => range(0, n),
             Plan::Linear(plan) => {
                 self.phase(plan.parts(), &|p| {
                     let r = plan.first(p);
-                    self.scatter_range(kernel, f, pass, r.start, r.end);
+                    range(r.start, r.end);
                 });
                 self.phase(plan.groups(), &|g| {
                     for r in plan.seams(g) {
-                        self.scatter_range(kernel, f, pass, r.start, r.end);
+                        range(r.start, r.end);
                     }
                 });
             }
@@ -264,7 +273,7 @@ impl<D: Dim> CellList<D> {
                 for c in 0..2 {
                     self.phase((plan.parts() - c).div_ceil(2), &|k| {
                         let r = plan.part(2 * k + c);
-                        self.scatter_range(kernel, f, pass, r.start, r.end);
+                        range(r.start, r.end);
                     });
                 }
             }
@@ -285,14 +294,14 @@ impl<D: Dim> CellList<D> {
                     }
                 }
                 self.phase(parts, &|p| {
-                    self.scatter_range(kernel, f, pass, cut[p] + b, cut[p + 1] - b);
+                    range(cut[p] + b, cut[p + 1] - b);
                 });
                 self.phase(parts, &|p| {
                     if p == 0 {
-                        self.scatter_range(kernel, f, pass, n - b, n);
-                        self.scatter_range(kernel, f, pass, 0, b);
+                        range(n - b, n);
+                        range(0, b);
                     } else {
-                        self.scatter_range(kernel, f, pass, cut[p] - b, cut[p] + b);
+                        range(cut[p] - b, cut[p] + b);
                     }
                 });
             }
@@ -458,7 +467,8 @@ impl<D: Dim> CellList<D> {
         }
     }
 
-    /// Particles lo..hi of a scatter pass, serially.
+    /// Particles lo..hi of a scatter pass, serially, each list past its first
+    /// `below` entries where `skip` ([`CellList::fill_below`]).
     fn scatter_range<K: Kernel, P: PairScatter<D>>(
         &self,
         kernel: &K,
@@ -466,6 +476,7 @@ impl<D: Dim> CellList<D> {
         pass: &P,
         lo: usize,
         hi: usize,
+        skip: bool,
     ) {
         for i in lo..hi {
             if !pass.sweeps(f, i) {
@@ -475,6 +486,11 @@ impl<D: Dim> CellList<D> {
             self.list_neighbours(
                 f.x,
                 i,
+                if skip {
+                    self.scatter.below[i] as usize
+                } else {
+                    0
+                },
                 |j| pass.visits(f, i, j),
                 #[inline(always)]
                 |j, r_ij, r2| {

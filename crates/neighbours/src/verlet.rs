@@ -50,7 +50,7 @@ impl<D: Dim> CellList<D> {
     #[inline(always)]
     pub fn for_each_neighbour<F: FnMut(usize, D::V, f64)>(&self, x: &[D::V], i: usize, f: F) {
         if self.verlet.valid && !self.partial(i) {
-            self.list_neighbours(x, i, |_| true, f);
+            self.list_neighbours(x, i, 0, |_| true, f);
         } else {
             let c = self.cell_coords(i);
             let mut f = f;
@@ -60,18 +60,20 @@ impl<D: Dim> CellList<D> {
     }
 
     /// The Verlet-list neighbours j of particle i within the support for which
-    /// `keep(j)` holds (every entry's position is read; `keep` should be cheap and
-    /// free of branches). The list must be current.
+    /// `keep(j)` holds, past the first `skip` entries of its list (every entry's
+    /// position is read; `keep` should be cheap and free of branches). The list
+    /// must be current.
     #[inline(always)]
     pub(crate) fn list_neighbours<K: Fn(usize) -> bool, F: FnMut(usize, D::V, f64)>(
         &self,
         x: &[D::V],
         i: usize,
+        skip: usize,
         keep: K,
         f: F,
     ) {
         let (lo, hi) = (
-            self.verlet.start[i] as usize,
+            self.verlet.start[i] as usize + skip,
             self.verlet.start[i + 1] as usize,
         );
         if self.verlet.compact {
@@ -144,6 +146,81 @@ impl<D: Dim> CellList<D> {
         }
     }
 
+    /// The leading list entries of every particle that a scatter pass never
+    /// visits (`ScatterState::below`): for each particle i that `swept`
+    /// selects, the entries j < i, `swept(j)`, before its first other entry —
+    /// the pairs a scatter pass visits from j ([`sph_core::PairScatter::visits`]);
+    /// none for the others. The cells are swept in ascending order, so in a set
+    /// without periodic axes the entries of a particle ascend and the lower
+    /// half of a bulk particle's list leads: the fused pass over a full list
+    /// (a scheme with pre-passes) reads half of it. None in a half list, whose
+    /// swept particles hold no such entry.
+    pub(crate) fn fill_below(&mut self, swept: &(impl Fn(usize) -> bool + Sync)) {
+        let n = self.verlet.start.len() - 1;
+        let mut below = std::mem::take(&mut self.scatter.below);
+        below.clear();
+        below.resize(n, 0);
+        if self.verlet.half {
+            self.scatter.below = below;
+            return;
+        }
+        let this = &*self;
+        sph_core::par::for_each_chunk(&mut below, 4096, &|first, chunk| {
+            for (k, b) in chunk.iter_mut().enumerate() {
+                let i = first + k;
+                if swept(i) {
+                    *b = this.leading_swept_below(i, swept);
+                }
+            }
+        });
+        self.scatter.below = below;
+    }
+
+    /// The entries of particle i before its first entry j ≥ i or `!swept(j)`.
+    fn leading_swept_below(&self, i: usize, swept: &impl Fn(usize) -> bool) -> u32 {
+        fn leading<E: Entry>(entries: &[E], i: usize, swept: &impl Fn(usize) -> bool) -> usize {
+            entries
+                .iter()
+                .take_while(|e| {
+                    let j = e.decode(i);
+                    j < i && swept(j)
+                })
+                .count()
+        }
+        let (lo, hi) = (
+            self.verlet.start[i] as usize,
+            self.verlet.start[i + 1] as usize,
+        );
+        (if self.verlet.compact {
+            leading(&self.verlet.list16[lo..hi], i, swept)
+        } else {
+            leading(&self.verlet.list[lo..hi], i, swept)
+        }) as u32
+    }
+
+    /// Whether a scatter pass that sweeps the particles `sweeps` selects may
+    /// skip the leading entries [`CellList::fill_below`] counted: the list is a
+    /// full one, and every particle it counts as swept
+    /// ([`CellList::build_list_swept`]) is one the pass sweeps.
+    pub(crate) fn may_skip_below(&self, sweeps: impl Fn(usize) -> bool) -> bool {
+        if self.verlet.half {
+            // Nothing to skip.
+            return false;
+        }
+        let bits = &self.scatter.swept_bits;
+        bits.iter().enumerate().all(|(w, &b)| {
+            let mut b = b;
+            while b != 0 {
+                let i = 64 * w + b.trailing_zeros() as usize;
+                if !sweeps(i) {
+                    return false;
+                }
+                b &= b - 1;
+            }
+            true
+        })
+    }
+
     /// Whether the Verlet list may store 16-bit offsets (on by default; off keeps
     /// absolute 32-bit indices whatever the offsets). Takes effect at the next
     /// [`CellList::build_list`].
@@ -198,8 +275,7 @@ impl<D: Dim> CellList<D> {
     /// ([`sph_core::PairScatter::sweeps`]) spends nothing on its entries (in a
     /// tank the wall particles, most of the set in 3D).
     pub fn build_list_swept(&mut self, x: &[D::V], swept: impl Fn(usize) -> bool + Sync) {
-        self.build_filtered(x, &swept, &|_, _| true);
-        self.verlet.half = false;
+        self.build_filtered(x, &swept, &|_, _| true, false);
     }
 
     /// [`CellList::build_list_swept`], keeping in the list of each swept
@@ -218,8 +294,7 @@ impl<D: Dim> CellList<D> {
         swept: impl Fn(usize) -> bool + Sync,
         keep: impl Fn(usize, usize) -> bool + Sync,
     ) {
-        self.build_filtered(x, &swept, &|i, j| !swept(i) || keep(i, j));
-        self.verlet.half = true;
+        self.build_filtered(x, &swept, &|i, j| !swept(i) || keep(i, j), true);
     }
 
     /// Sweeps of the cells the last [`CellList::build_list`] took: 1 when the
@@ -255,5 +330,82 @@ impl<D: Dim> CellList<D> {
         } else {
             0
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::{CellList, Grid};
+    use glam::DVec2;
+    use proptest::prelude::*;
+    use sph_core::D2;
+
+    /// A list over `pts` in the unit square, built from the cell-sorted
+    /// positions (as the solver builds it), with the particles below y = 0.15
+    /// unswept (walls); the sorted positions and the swept flags.
+    fn sorted_list(pts: &[(f64, f64)], periodic: bool) -> (CellList<D2>, Vec<DVec2>, Vec<bool>) {
+        let (radius, skin) = (0.1, 0.02);
+        let g = Grid::new(2, [0.0; 3], [1.0, 1.0, 0.0], [periodic; 3], radius + skin).unwrap();
+        let x: Vec<DVec2> = pts.iter().map(|&(a, b)| DVec2::new(a, b)).collect();
+        let mut cl = CellList::<D2>::new(g, radius, skin);
+        cl.build(&x);
+        let x: Vec<DVec2> = cl.order().iter().map(|&o| x[o as usize]).collect();
+        cl.reordered(&x);
+        let swept: Vec<bool> = x.iter().map(|p| p.y >= 0.15).collect();
+        cl.build_list_swept(&x, |i| swept[i]);
+        (cl, x, swept)
+    }
+
+    /// Particle i's list entries, in list order.
+    fn entries(cl: &CellList<D2>, i: usize) -> Vec<usize> {
+        let mut v = Vec::new();
+        cl.list_any(i, |j| {
+            v.push(j);
+            false
+        });
+        v
+    }
+
+    proptest! {
+        #[test]
+        fn the_skipped_entries_are_the_leading_swept_neighbours_below(
+            pts in proptest::collection::vec((0.0f64..1.0, 0.0f64..1.0), 1..300),
+            periodic in any::<bool>(),
+        ) {
+            let (cl, x, swept) = sorted_list(&pts, periodic);
+            for i in 0..x.len() {
+                let e = entries(&cl, i);
+                let skip = cl.scatter.below[i] as usize;
+                if !swept[i] {
+                    prop_assert_eq!(skip, 0);
+                    continue;
+                }
+                prop_assert!(e[..skip].iter().all(|&j| j < i && swept[j]), "particle {}", i);
+                if let Some(&j) = e.get(skip) {
+                    prop_assert!(j > i || !swept[j], "particle {}: entry {} could be skipped", i, j);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_bulk_particle_skips_the_lower_half_of_its_list() {
+        // A lattice of spacing 0.02: the lists of the swept particles away from
+        // the walls and the box ascend, so their swept neighbours below lead.
+        let pts: Vec<(f64, f64)> = (0..50)
+            .flat_map(|a| (0..50).map(move |b| (0.01 + 0.02 * a as f64, 0.01 + 0.02 * b as f64)))
+            .collect();
+        let (cl, x, swept) = sorted_list(&pts, false);
+        let (mut read, mut all) = (0usize, 0usize);
+        for i in (0..x.len()).filter(|&i| swept[i]) {
+            let (lo, hi) = (cl.verlet.start[i] as usize, cl.verlet.start[i + 1] as usize);
+            all += hi - lo;
+            read += hi - lo - cl.scatter.below[i] as usize;
+        }
+        let kept = read as f64 / all as f64;
+        assert!(
+            (0.5..0.6).contains(&kept),
+            "the pass reads {kept} of the swept lists"
+        );
     }
 }
