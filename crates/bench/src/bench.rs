@@ -21,6 +21,10 @@ pub struct BenchResult {
     pub neighbour_builds: usize,
     /// Mean Verlet-list entries per particle (neighbours within the support plus skin).
     pub mean_list_entries: f64,
+    /// Entries of the last list that one fused pair pass reads: the fluid
+    /// particles' entries, past the neighbours below that a full list leads
+    /// with ([`sph_neighbours::CellList::scatter_entries`]).
+    pub pair_pass_entries: f64,
     /// The plan of the scatter pair pass over the last list
     /// (`sph_neighbours::ScatterSummary::kind`: serial, seams, two colours, ring).
     pub scatter_plan: String,
@@ -57,9 +61,10 @@ pub struct BenchResult {
     /// Seconds in the fused pair pass.
     pub pairs_seconds: f64,
     /// Nanoseconds of the fused pair pass per list entry it visits: its
-    /// seconds over RHS evaluations × the entries of the last list, the cost of
-    /// one pair evaluation (with a half list an entry serves both particles of
-    /// the pair).
+    /// seconds over RHS evaluations × the entries of the last list the pass
+    /// reads (the fluid particles' entries, past the neighbours below that a
+    /// full list leads with), the cost of one pair evaluation (an entry
+    /// serves both particles of the pair).
     pub ns_per_pair_evaluation: f64,
     /// Seconds in the pair sweep of the flow-dependent time-step bound (δ-LES).
     pub flow_bound_seconds: f64,
@@ -221,6 +226,7 @@ fn time_steps(
         rhs_evaluations: evals,
         neighbour_builds: run.neighbour_builds() - b0,
         mean_list_entries: run.list_len() as f64 / n as f64,
+        pair_pass_entries: run.scatter_entries() as f64,
         scatter_plan: plan.map_or("serial", |p| p.kind).to_string(),
         scatter_first_phase_tasks: plan.map_or(1, |p| p.first_phase_tasks),
         scatter_second_phase_tasks: plan.map_or(0, |p| p.second_phase_tasks),
@@ -235,7 +241,7 @@ fn time_steps(
         shifting_seconds: tm.shifting.as_secs_f64(),
         pairs_seconds: tm.pairs.as_secs_f64(),
         ns_per_pair_evaluation: 1e9 * tm.pairs.as_secs_f64()
-            / (evals as f64 * run.list_len() as f64).max(1.0),
+            / (evals as f64 * run.scatter_entries() as f64).max(1.0),
         flow_bound_seconds: tm.flow_bound.as_secs_f64(),
         other_seconds: (seconds - staged.as_secs_f64()).max(0.0),
         peak_bytes_per_particle: per_particle(base.resident, memory::peak()),
@@ -295,6 +301,7 @@ mod tests {
             rhs_evaluations: 1,
             neighbour_builds: 0,
             mean_list_entries: 0.0,
+            pair_pass_entries: 0.0,
             scatter_plan: "serial".into(),
             scatter_first_phase_tasks: 1,
             scatter_second_phase_tasks: 0,

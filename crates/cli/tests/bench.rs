@@ -67,17 +67,36 @@ fn bench_reports_stages_and_memory_per_particle() {
         assert!(staged > 0.5 * seconds && staged <= seconds, "{r}");
         assert!(r["pairs_seconds"].as_f64().unwrap() > 0.0);
         // The pair pass's time per list entry visited: its seconds over the
-        // entries of every evaluation (the list's mean length × particles).
+        // entries it reads in every evaluation, fewer than the list holds (the
+        // walls' lists are not swept).
         let f = |k: &str| r[k].as_f64().expect(k);
-        let entries = f("rhs_evaluations") * f("mean_list_entries") * f("particles");
+        let held = f("mean_list_entries") * f("particles");
+        assert!(
+            f("pair_pass_entries") > 0.0 && f("pair_pass_entries") < held,
+            "{r}"
+        );
         approx::assert_relative_eq!(
             f("ns_per_pair_evaluation"),
-            1e9 * f("pairs_seconds") / entries,
+            1e9 * f("pairs_seconds") / (f("rhs_evaluations") * f("pair_pass_entries")),
             max_relative = 1e-6
         );
         // Neither has a coefficient that follows the flow: no bound sweep.
         assert_eq!(r["flow_bound_seconds"].as_f64(), Some(0.0), "{r}");
     }
+    // The share of the list the fused pass reads. Plain WCSPH's fluid lists
+    // hold only the pairs it visits (a half list): it reads them all, the
+    // walls' lists aside. δ⁺'s pre-passes keep a full list, whose fluid
+    // neighbours below each particle the pass skips: it reads about half.
+    let read = |r: &serde_json::Value| {
+        r["pair_pass_entries"].as_f64().unwrap()
+            / (r["mean_list_entries"].as_f64().unwrap() * r["particles"].as_f64().unwrap())
+    };
+    assert!(
+        read(&shifted) < 0.6 && read(&plain) > 0.6,
+        "read: δ⁺ {}, plain {}",
+        read(&shifted),
+        read(&plain)
+    );
     // Only δ⁺ runs the renormalisation and shifting pre-passes.
     assert_eq!(plain["renormalisation_seconds"].as_f64(), Some(0.0));
     assert!(shifted["renormalisation_seconds"].as_f64().unwrap() > 0.0);

@@ -323,6 +323,19 @@ impl<D: Dim> CellList<D> {
         })
     }
 
+    /// Entries of the current list a scatter pass reads (0 when not built):
+    /// the swept particles' entries ([`CellList::build_list_swept`]) past the
+    /// leading ones it skips ([`CellList::fill_below`]), for a pass that
+    /// sweeps the particles the list counts as swept (the solver's fused pass).
+    pub fn scatter_entries(&self) -> usize {
+        if !self.verlet.valid {
+            return 0;
+        }
+        let swept = self.scatter.swept_blocks.last().map_or(0, |&s| s as usize);
+        let skipped: usize = self.scatter.below.iter().map(|&b| b as usize).sum();
+        swept - skipped
+    }
+
     /// Entries in the Verlet list (0 when not built).
     pub fn list_len(&self) -> usize {
         if self.verlet.valid {
@@ -402,6 +415,7 @@ mod tests {
             all += hi - lo;
             read += hi - lo - cl.scatter.below[i] as usize;
         }
+        assert_eq!(cl.scatter_entries(), read);
         let kept = read as f64 / all as f64;
         assert!(
             (0.5..0.6).contains(&kept),

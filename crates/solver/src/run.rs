@@ -198,6 +198,9 @@ pub trait Stepper: Send + Sync {
     fn neighbour_builds(&self) -> usize;
     /// Entries of the neighbour list.
     fn list_len(&self) -> usize;
+    /// Entries of the neighbour list that one fused pair pass reads
+    /// ([`sph_neighbours::CellList::scatter_entries`]).
+    fn scatter_entries(&self) -> usize;
     /// The clock of the parallel pair pass.
     fn scatter_times(&self) -> sph_neighbours::ScatterTimes;
     /// The plan of the parallel pair pass on the current thread pool.
@@ -234,6 +237,9 @@ impl<D: Dim, K: Kernel, T: Shaped<D>, I: Integrator<D> + Send + Sync> Stepper fo
     }
     fn list_len(&self) -> usize {
         self.sim.cells.list_len()
+    }
+    fn scatter_entries(&self) -> usize {
+        self.sim.cells.scatter_entries()
     }
     fn scatter_times(&self) -> sph_neighbours::ScatterTimes {
         self.sim.cells.scatter_times()
